@@ -1,0 +1,6 @@
+//! Annular Rijke tube (Gelbert, Moeck, Paschereit, King 2012): the acoustic network model,
+//! the modal LQG controller design, and FMI 2.0 Co-Simulation export.
+
+pub mod fmi2;
+pub mod lti;
+pub mod rig;

@@ -1,1 +1,10 @@
-//! Rig
+//! The annular Rijke tube: parameters, network elements, the complete network model, its
+//! symmetry blocks, modal bases, and an independent exact-delay frequency-domain solve.
+
+pub mod annulus;
+pub mod elements;
+pub mod modal;
+pub mod network;
+pub mod params;
+
+pub use params::RigParams;

@@ -3,4 +3,5 @@
 
 pub mod fmi2;
 pub mod lti;
+pub mod plot;
 pub mod rig;

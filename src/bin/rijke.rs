@@ -1,1 +1,291 @@
-fn main() {}
+//! `rijke`: the command-line front end (model eigenvalues, frequency responses, export).
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, Parser, Subcommand};
+use rijke::lti::freq::{bode, linspace};
+use rijke::plot::{write_png, Panel, Series};
+use rijke::rig::analysis::{eigen_rows, frequency_response, half_wave_family, paper_frequency};
+use rijke::rig::{network, RigParams};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(
+    name = "rijke",
+    version,
+    about = "Annular Rijke tube: network model, modal LQG control, FMI 2.0 FMUs"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Args, Clone)]
+struct ModelOpts {
+    /// Heating grids off (T_ds = T_us everywhere).
+    #[arg(long)]
+    cold: bool,
+    /// Rig parameters as JSON (a serialised `RigParams`; per-tube values allowed).
+    #[arg(long, value_name = "FILE")]
+    params: Option<PathBuf>,
+}
+
+impl ModelOpts {
+    fn params(&self) -> Result<RigParams> {
+        let mut p = match &self.params {
+            Some(path) => {
+                let text = std::fs::read_to_string(path)
+                    .with_context(|| format!("cannot read --params {}", path.display()))?;
+                serde_json::from_str(&text).with_context(|| {
+                    format!("--params {}: not a valid RigParams JSON", path.display())
+                })?
+            }
+            None => RigParams::hot(),
+        };
+        if self.cold {
+            p.set_hot(false);
+        }
+        p.validate()
+            .map_err(|e| anyhow::anyhow!("invalid rig parameters: {e}"))?;
+        Ok(p)
+    }
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// All eigenvalues of the complete model, with the half-wave family of Fig. 12.
+    Eig {
+        #[command(flatten)]
+        model: ModelOpts,
+        /// Print every eigenvalue with freq_hz >= 0 as JSON.
+        #[arg(long)]
+        json: bool,
+        /// Scatter plot of growth rate against frequency.
+        #[arg(long, value_name = "FILE.png")]
+        plot: Option<PathBuf>,
+    },
+    /// Write the complete linear model (A, B, C, D, signal names) as JSON.
+    ExportSs {
+        #[command(flatten)]
+        model: ModelOpts,
+        /// Speaker gain K (m/(s V)).
+        #[arg(long, default_value_t = 400.0)]
+        speaker_gain: f64,
+        #[arg(long, value_name = "FILE.json")]
+        out: PathBuf,
+    },
+    /// Magnitude and phase of one input-output pair (the paper's Fig. 7).
+    Freqresp {
+        #[command(flatten)]
+        model: ModelOpts,
+        /// Input signal: v_act[1..6], n[k], d[k], or a modal input v_act[5c].
+        #[arg(long, default_value = "v_act[1]")]
+        input: String,
+        /// Output signal: p_mic[1..12], u_us[k], or a modal output p_mic[5c].
+        #[arg(long, default_value = "p_mic[2]")]
+        output: String,
+        #[arg(long, default_value_t = 100.0)]
+        fmin: f64,
+        #[arg(long, default_value_t = 1000.0)]
+        fmax: f64,
+        #[arg(long, default_value_t = 901)]
+        n: usize,
+        #[arg(long, default_value_t = 400.0)]
+        speaker_gain: f64,
+        #[arg(long)]
+        json: bool,
+        #[arg(long, value_name = "FILE.png")]
+        plot: Option<PathBuf>,
+    },
+}
+
+fn main() {
+    let cli = Cli::parse();
+    if let Err(e) = run(cli) {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        None => eig(
+            &ModelOpts {
+                cold: false,
+                params: None,
+            },
+            false,
+            None,
+        ),
+        Some(Command::Eig { model, json, plot }) => eig(&model, json, plot),
+        Some(Command::ExportSs {
+            model,
+            speaker_gain,
+            out,
+        }) => export_ss(&model, speaker_gain, out),
+        Some(Command::Freqresp {
+            model,
+            input,
+            output,
+            fmin,
+            fmax,
+            n,
+            speaker_gain,
+            json,
+            plot,
+        }) => freqresp(
+            &model,
+            &input,
+            &output,
+            (fmin, fmax, n),
+            speaker_gain,
+            json,
+            plot,
+        ),
+    }
+}
+
+fn eig(model: &ModelOpts, json: bool, plot: Option<PathBuf>) -> Result<()> {
+    let p = model.params()?;
+    let rows = eigen_rows(&p).map_err(anyhow::Error::msg)?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+    } else {
+        let hot = p.tubes[0].t_ds != p.tubes[0].t_us;
+        println!(
+            "Annular Rijke tube, {} ({} eigenvalues with f >= 0)",
+            if hot { "hot" } else { "cold" },
+            rows.len()
+        );
+        println!("\nLow-frequency axial half-wave family (paper Fig. 12):");
+        println!(
+            "  {:>8} {:>10} {:>14} {:>10}",
+            "mode", "f (Hz)", "growth (1/s)", "paper (Hz)"
+        );
+        for r in half_wave_family(&rows) {
+            let paper = if hot {
+                paper_frequency(r.m.unwrap_or(99))
+            } else {
+                None
+            };
+            println!(
+                "  {:>4} m={} {:>10.2} {:>14.4} {:>10}",
+                r.trig.unwrap_or("-"),
+                r.m.map(|m| m.to_string()).unwrap_or("-".into()),
+                r.freq_hz,
+                r.growth_rate,
+                paper.map(|f| format!("{f:.0}")).unwrap_or_default()
+            );
+        }
+        let zeros = rows.iter().filter(|r| r.kind == "structural zero").count();
+        let unstable: Vec<_> = rows
+            .iter()
+            .filter(|r| r.kind != "structural zero" && r.growth_rate > 0.0)
+            .collect();
+        println!("\nStructural zeros (|s| < 1e-3, slug flow, spec section 4): {zeros} with f >= 0");
+        println!("Unstable eigenvalues (f >= 0): {}", unstable.len());
+        for r in unstable {
+            println!(
+                "  {} m={} {:.2} Hz, {:+.4} 1/s",
+                r.trig.unwrap_or("-"),
+                r.m.map(|m| m.to_string()).unwrap_or("-".into()),
+                r.freq_hz,
+                r.growth_rate
+            );
+        }
+    }
+    if let Some(path) = plot {
+        let pts: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| r.freq_hz > 50.0 && r.freq_hz < 1000.0 && r.growth_rate > -100.0)
+            .map(|r| (r.freq_hz, r.growth_rate))
+            .collect();
+        let panel = Panel::new(
+            "Eigenvalues of the complete model",
+            "frequency (Hz)",
+            "growth rate (1/s)",
+        )
+        .with(Series::scatter("", pts));
+        write_png(&path, 900, 500, &[panel]).map_err(anyhow::Error::msg)?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+fn export_ss(model: &ModelOpts, speaker_gain: f64, out: PathBuf) -> Result<()> {
+    if !(speaker_gain.is_finite() && speaker_gain > 0.0) {
+        bail!("--speaker-gain {speaker_gain} must be finite and > 0");
+    }
+    let p = model.params()?;
+    let net = network::build(&p, speaker_gain).map_err(anyhow::Error::msg)?;
+    let rows = |m: &nalgebra::DMatrix<f64>| -> Vec<Vec<f64>> {
+        (0..m.nrows())
+            .map(|i| m.row(i).iter().copied().collect())
+            .collect()
+    };
+    let doc = serde_json::json!({
+        "a": rows(&net.ss.a), "b": rows(&net.ss.b), "c": rows(&net.ss.c), "d": rows(&net.ss.d),
+        "inputs": net.ss.inputs, "outputs": net.ss.outputs,
+        "speaker_gain": speaker_gain, "params": p,
+    });
+    std::fs::write(&out, serde_json::to_string(&doc)?)
+        .with_context(|| format!("cannot write --out {}", out.display()))?;
+    eprintln!(
+        "wrote {} ({} states, {} inputs, {} outputs)",
+        out.display(),
+        net.ss.order(),
+        net.ss.n_inputs(),
+        net.ss.n_outputs()
+    );
+    Ok(())
+}
+
+fn freqresp(
+    model: &ModelOpts,
+    input: &str,
+    output: &str,
+    (fmin, fmax, n): (f64, f64, usize),
+    speaker_gain: f64,
+    json: bool,
+    plot: Option<PathBuf>,
+) -> Result<()> {
+    if !(fmin.is_finite() && fmin >= 0.0) {
+        bail!("--fmin {fmin} must be finite and >= 0");
+    }
+    if !(fmax.is_finite() && fmax > fmin) {
+        bail!("--fmax {fmax} must be finite and > --fmin {fmin}");
+    }
+    if n == 0 {
+        bail!("--n {n} must be at least 1");
+    }
+    let p = model.params()?;
+    let net = network::build(&p, speaker_gain).map_err(anyhow::Error::msg)?;
+    let f = linspace(fmin, fmax, n);
+    let h = frequency_response(&net, input, output, &f).map_err(anyhow::Error::msg)?;
+    let (mag, phase) = bode(&h);
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({"freq_hz": f, "mag_db": mag, "phase_deg": phase})
+        );
+    } else {
+        println!("{:>10} {:>12} {:>12}", "f (Hz)", "|H| (dB)", "phase (deg)");
+        let stride = (n / 40).max(1);
+        for k in (0..n).step_by(stride) {
+            println!("{:>10.2} {:>12.3} {:>12.2}", f[k], mag[k], phase[k]);
+        }
+    }
+    if let Some(path) = plot {
+        let title = format!("{output} / {input}");
+        let m = Panel::new(&title, "frequency (Hz)", "magnitude (dB)").with(Series::line(
+            "",
+            f.iter().copied().zip(mag.iter().copied()).collect(),
+        ));
+        let ph = Panel::new("", "frequency (Hz)", "phase (deg)").with(Series::line(
+            "",
+            f.iter().copied().zip(phase.iter().copied()).collect(),
+        ));
+        write_png(&path, 900, 350, &[m, ph]).map_err(anyhow::Error::msg)?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}

@@ -1,6 +1,5 @@
 //! Frequency responses `H(s) = C (sI - A)^-1 B + D`.
 
-use super::eig::eigen;
 use super::ss::StateSpace;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
@@ -23,42 +22,89 @@ pub fn freqresp(sys: &StateSpace, f_hz: &[f64]) -> Vec<DMatrix<Complex64>> {
         .collect()
 }
 
-/// Frequency response of a large system through its eigendecomposition: one `O(n^3)`
-/// factorisation, then `O(n p m)` per frequency. Needs a diagonalisable `A` with a
-/// reasonably conditioned eigenvector matrix (true of the acoustic network).
-pub struct ModalEvaluator {
-    poles: Vec<Complex64>,
-    /// `C V` (p x n) and `V^-1 B` (n x m).
-    cv: DMatrix<Complex64>,
-    wb: DMatrix<Complex64>,
-    d: DMatrix<Complex64>,
+/// Frequency response of a large system through a Hessenberg reduction (Laub 1981):
+/// `A = Q H Q^T` once, then each frequency solves `(sI - H) x = Q^T B` in `O(n^2)` by
+/// Gaussian elimination with adjacent-row pivoting. Unlike an eigendecomposition it does
+/// not suffer from ill-conditioned eigenvectors (the 12 structural zeros of the network).
+pub struct HessenbergEvaluator {
+    h: DMatrix<f64>,
+    qb: DMatrix<f64>,
+    cq: DMatrix<f64>,
+    d: DMatrix<f64>,
 }
 
-impl ModalEvaluator {
-    pub fn new(sys: &StateSpace) -> Result<Self, String> {
-        let (poles, v) = eigen(&sys.a)?;
-        let b = sys.b.map(|x| Complex64::new(x, 0.0));
-        let wb = v
-            .clone()
-            .lu()
-            .solve(&b)
-            .ok_or("eigenvector matrix is singular")?;
-        let cv = sys.c.map(|x| Complex64::new(x, 0.0)) * v;
-        Ok(ModalEvaluator {
-            poles,
-            cv,
-            wb,
-            d: sys.d.map(|x| Complex64::new(x, 0.0)),
-        })
+impl HessenbergEvaluator {
+    pub fn new(sys: &StateSpace) -> Self {
+        let hess = sys.a.clone().hessenberg();
+        let q = hess.q();
+        let h = hess.h();
+        HessenbergEvaluator {
+            qb: q.transpose() * &sys.b,
+            cq: &sys.c * &q,
+            h,
+            d: sys.d.clone(),
+        }
+    }
+
+    /// `H(s)` column `j` (all outputs).
+    pub fn eval_column(&self, s: Complex64, j: usize) -> Vec<Complex64> {
+        let n = self.h.nrows();
+        let mut m: Vec<Vec<Complex64>> = (0..n)
+            .map(|i| {
+                let lo = i.saturating_sub(1);
+                (0..n)
+                    .map(|k| {
+                        if k < lo {
+                            Complex64::new(0.0, 0.0)
+                        } else {
+                            let diag = if i == k { s } else { Complex64::new(0.0, 0.0) };
+                            diag - self.h[(i, k)]
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut x: Vec<Complex64> = (0..n)
+            .map(|i| Complex64::new(self.qb[(i, j)], 0.0))
+            .collect();
+        for k in 0..n.saturating_sub(1) {
+            if m[k + 1][k].norm() > m[k][k].norm() {
+                m.swap(k, k + 1);
+                x.swap(k, k + 1);
+            }
+            let piv = m[k][k];
+            let f = m[k + 1][k] / piv;
+            if f != Complex64::new(0.0, 0.0) {
+                let (top, bottom) = m.split_at_mut(k + 1);
+                let (rk, rk1) = (&top[k], &mut bottom[0]);
+                for c in k..n {
+                    rk1[c] -= f * rk[c];
+                }
+                let xk = x[k];
+                x[k + 1] -= f * xk;
+            }
+        }
+        for k in (0..n).rev() {
+            let mut acc = x[k];
+            for c in k + 1..n {
+                acc -= m[k][c] * x[c];
+            }
+            x[k] = acc / m[k][k];
+        }
+        (0..self.cq.nrows())
+            .map(|i| {
+                let mut y = Complex64::new(self.d[(i, j)], 0.0);
+                for (k, xk) in x.iter().enumerate() {
+                    y += self.cq[(i, k)] * xk;
+                }
+                y
+            })
+            .collect()
     }
 
     /// `H(s)[i, j]`.
     pub fn eval_ij(&self, s: Complex64, i: usize, j: usize) -> Complex64 {
-        let mut h = self.d[(i, j)];
-        for (k, &p) in self.poles.iter().enumerate() {
-            h += self.cv[(i, k)] * self.wb[(k, j)] / (s - p);
-        }
-        h
+        self.eval_column(s, j)[i]
     }
 
     /// `H(j 2 pi f)[i, j]` for each frequency in Hz.

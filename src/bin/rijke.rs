@@ -181,6 +181,34 @@ fn eig(model: &ModelOpts, json: bool, plot: Option<PathBuf>) -> Result<()> {
             .iter()
             .filter(|r| r.kind != "structural zero" && r.growth_rate > 0.0)
             .collect();
+        println!("\nPade approximants (phase error at 1 kHz):");
+        let t = &p.tubes[0];
+        let c_us = p.gas.sound_speed(t.t_us);
+        let c_ds = p.gas.sound_speed(t.t_ds);
+        for (name, tau, n) in [
+            (
+                "open end round trip 2 xm/c_us",
+                2.0 * t.xm / c_us,
+                p.pade.open_end,
+            ),
+            (
+                "mic to grid (xg-xm)/c_us",
+                (t.xg - t.xm) / c_us,
+                p.pade.mic_grid,
+            ),
+            (
+                "grid to annulus (Lt-xg)/c_ds",
+                (t.lt - t.xg) / c_ds,
+                p.pade.grid_annulus,
+            ),
+            ("speaker delay", p.speakers.delay, p.pade.speaker),
+        ] {
+            println!(
+                "  {name:<32} tau = {:.4} ms, order {n}: {:.2e} deg",
+                tau * 1e3,
+                rijke::lti::pade::phase_error_deg(tau, n, 1000.0)
+            );
+        }
         println!("\nStructural zeros (|s| < 1e-3, slug flow, spec section 4): {zeros} with f >= 0");
         println!("Unstable eigenvalues (f >= 0): {}", unstable.len());
         for r in unstable {

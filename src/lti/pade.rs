@@ -43,7 +43,7 @@ pub fn denominator_roots(n: usize) -> Vec<Complex64> {
             )
         })
         .collect();
-    for _ in 0..500 {
+    for _ in 0..200 {
         let mut max_step: f64 = 0.0;
         for i in 0..n {
             let (p, dp) = eval(z[i]);
@@ -58,7 +58,7 @@ pub fn denominator_roots(n: usize) -> Vec<Complex64> {
             z[i] -= step;
             max_step = max_step.max(step.norm() / z[i].norm().max(1.0));
         }
-        if max_step < 1e-15 {
+        if max_step < 1e-12 {
             break;
         }
     }

@@ -308,10 +308,11 @@ impl RigParams {
                     t.heat_gain
                 ));
             }
-            if !(t.xm < t.xg) {
+            pos(&format!("tube {n} xg"), t.xg)?;
+            if t.xm >= t.xg {
                 return Err(format!("tube {n}: xm = {} must be < xg = {}", t.xm, t.xg));
             }
-            if !(t.xg < t.lt) {
+            if t.xg >= t.lt {
                 return Err(format!("tube {n}: xg = {} must be < Lt = {}", t.xg, t.lt));
             }
         }

@@ -49,6 +49,33 @@ pub(crate) fn real_schur(a: &DMatrix<f64>) -> Result<RealSchur, String> {
     Ok(RealSchur { q, t, blocks })
 }
 
+/// Eigenvalues of `A` read off its real Schur form (used to check stability of results).
+pub(crate) fn eigvals(a: &DMatrix<f64>) -> Result<Vec<num_complex::Complex64>, String> {
+    use num_complex::Complex64;
+    let s = real_schur(a)?;
+    let t = &s.t;
+    let mut out = Vec::with_capacity(a.nrows());
+    for &(i, p) in &s.blocks {
+        if p == 1 {
+            out.push(Complex64::new(t[(i, i)], 0.0));
+        } else {
+            let (a11, a12, a21, a22) = (t[(i, i)], t[(i, i + 1)], t[(i + 1, i)], t[(i + 1, i + 1)]);
+            let half_tr = 0.5 * (a11 + a22);
+            let disc = 0.25 * (a11 - a22) * (a11 - a22) + a12 * a21;
+            if disc >= 0.0 {
+                let r = disc.sqrt();
+                out.push(Complex64::new(half_tr + r, 0.0));
+                out.push(Complex64::new(half_tr - r, 0.0));
+            } else {
+                let r = (-disc).sqrt();
+                out.push(Complex64::new(half_tr, r));
+                out.push(Complex64::new(half_tr, -r));
+            }
+        }
+    }
+    Ok(out)
+}
+
 /// Solves the small `p x q` (p, q <= 2) equation `ta Y + Y tb = rhs` by its Kronecker form
 /// `(I (x) ta + tb^T (x) I) vec Y = vec rhs`, with full pivoting. `gscale` (a norm of the
 /// whole problem) sets the threshold below which a pivot counts as singular.

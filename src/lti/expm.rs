@@ -14,6 +14,8 @@ pub(crate) fn norm1(a: &DMatrix<f64>) -> f64 {
         .fold(0.0, f64::max)
 }
 
+// Values as printed in Higham (2005), Table 2.3.
+#[allow(clippy::excessive_precision)]
 const THETA: [(usize, f64); 4] = [
     (3, 1.495585217958292e-2),
     (5, 2.539398330063230e-1),

@@ -104,7 +104,7 @@ fn small_sylvester(
     let min_piv = (0..p * q)
         .map(|i| lu.u()[(i, i)].abs())
         .fold(f64::INFINITY, f64::min);
-    if !(min_piv > f64::EPSILON * gscale) {
+    if min_piv.is_nan() || min_piv <= f64::EPSILON * gscale {
         return Err("Sylvester/Lyapunov equation is (nearly) singular: \
              eigenvalues of A and -B (or -A^T) coincide"
             .into());

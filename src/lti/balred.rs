@@ -561,4 +561,72 @@ mod tests {
         assert_eq!(n_unst, 4);
         assert!(balred(&sys, 3).is_err());
     }
+
+    #[test]
+    fn larger_acoustic_pipeline() {
+        // ~60 states: reduce, then design LQR / Kalman gains on full and reduced models.
+        use super::super::riccati::{care_residual, kalman, lqry};
+        let mut rng = Rng::new(31);
+        let mut modes = vec![(8.0, 4000.0), (3.0, 4200.0)];
+        for k in 0..22 {
+            let w = 300.0 * (k + 1) as f64;
+            modes.push((-(1.0 + 20.0 * rng.uniform()) * (1.0 + k as f64), w));
+        }
+        for k in 0..12 {
+            modes.push((-1e3 * 10f64.powf(2.0 * k as f64 / 11.0), 0.0));
+        }
+        let sys = modal_system(&mut rng, &modes, 2, 4, 1e4);
+        let n = sys.order();
+        let t0 = std::time::Instant::now();
+        let res = balred(&sys, 24).unwrap();
+        let t_red = t0.elapsed();
+        assert_eq!(res.n_unstable, 4);
+        let ws = logspace(1.0, 1e6, 2000);
+        let bound: f64 = 2.0 * res.hankel_sv[20..].iter().sum::<f64>();
+        let err = hinf_diff(&sys, &res.sys, &ws);
+        eprintln!(
+            "balred {n}->24 in {t_red:?}: error {err:.3e} bound {bound:.3e}, residuals {:.1e} {:.1e}",
+            res.lyap_residuals.0, res.lyap_residuals.1
+        );
+        assert!(err <= bound * (1.0 + 1e-6));
+        for g in [&sys, &res.sys] {
+            // D = 0 so that the CARE below is exactly the one lqry solves
+            let mut g = g.clone();
+            g.d.fill(0.0);
+            let g = &g;
+            let t0 = std::time::Instant::now();
+            let q = DMatrix::identity(4, 4);
+            let r = DMatrix::identity(2, 2);
+            let (k, x) = lqry(g, &q, &r).unwrap();
+            let qx = g.c.transpose() * &g.c;
+            let rel = care_residual(&g.a, &g.b, &qx, &r, &x);
+            let (l, p) = kalman(
+                g,
+                &DMatrix::identity(2, 2),
+                &(DMatrix::identity(4, 4) * 1e-2),
+            )
+            .unwrap();
+            let relk = care_residual(
+                &g.a.transpose(),
+                &g.c.transpose(),
+                &(&g.b * g.b.transpose()),
+                &(DMatrix::identity(4, 4) * 1e-2),
+                &p,
+            );
+            eprintln!(
+                "LQR/Kalman on {} states in {:?}: CARE residuals {rel:.1e} {relk:.1e}",
+                g.order(),
+                t0.elapsed()
+            );
+            assert!(rel < 1e-10 && relk < 1e-10);
+            assert!(eigvals(&(&g.a - &g.b * &k))
+                .unwrap()
+                .iter()
+                .all(|z| z.re < 0.0));
+            assert!(eigvals(&(&g.a - &l * &g.c))
+                .unwrap()
+                .iter()
+                .all(|z| z.re < 0.0));
+        }
+    }
 }

@@ -72,8 +72,10 @@ fn spd_solve(r: &DMatrix<f64>, m: &DMatrix<f64>) -> Result<DMatrix<f64>, String>
     Ok(ch.solve(m))
 }
 
-/// Relative residual of the CARE:
-/// `||A^T X + X A - X G X + Q||_F / (2 ||A||_F ||X||_F + ||G||_F ||X||_F^2 + ||Q||_F)`.
+/// Relative residual of the CARE, normalised by the sizes of its terms:
+/// `||A^T X + X A - X G X + Q||_F / (||A^T X||_F + ||X A||_F + ||X G X||_F + ||Q||_F)`,
+/// `G = B R^{-1} B^T`. (The cruder `2||A|| ||X|| + ||G|| ||X||^2 + ||Q||` normalisation
+/// looks far too optimistic when the states are badly scaled.)
 pub fn care_residual(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
@@ -85,9 +87,11 @@ pub fn care_residual(
         Ok(rb) => b * rb,
         Err(_) => return f64::NAN,
     };
-    let res = a.transpose() * x + x * a - x * &g * x + q;
-    let xn = x.norm();
-    let den = 2.0 * a.norm() * xn + g.norm() * xn * xn + q.norm();
+    let atx = a.transpose() * x;
+    let xa = x * a;
+    let xgx = x * &g * x;
+    let res = &atx + &xa - &xgx + q;
+    let den = atx.norm() + xa.norm() + xgx.norm() + q.norm();
     if den == 0.0 {
         res.norm()
     } else {

@@ -22,9 +22,26 @@ pub(crate) fn real_schur(a: &DMatrix<f64>) -> Result<RealSchur, String> {
     if a.iter().any(|x| !x.is_finite()) {
         return Err("real Schur: matrix has non-finite entries".into());
     }
-    let sch = Schur::try_new(a.clone(), f64::EPSILON, 200 * n.max(10))
-        .ok_or_else(|| format!("real Schur form of a {n}x{n} matrix did not converge"))?;
-    let (q, mut t) = sch.unpack();
+    let maxit = 200 * n.max(10);
+    let (q, mut t) = match Schur::try_new(a.clone(), f64::EPSILON, maxit) {
+        Some(s) => s.unpack(),
+        None => {
+            // nalgebra's Francis QR has no exceptional shifts and can stall (e.g. on cyclic
+            // permutation matrices); an orthogonal similarity with a pseudo-random matrix
+            // gives a different Hessenberg form, on which it converges.
+            let mut found = None;
+            for seed in 1..=3u64 {
+                let q0 = pseudo_random_orthogonal(n, seed);
+                let b = q0.transpose() * a * &q0;
+                if let Some(s) = Schur::try_new(b, f64::EPSILON, maxit) {
+                    let (q1, t) = s.unpack();
+                    found = Some((q0 * q1, t));
+                    break;
+                }
+            }
+            found.ok_or_else(|| format!("real Schur form of a {n}x{n} matrix did not converge"))?
+        }
+    };
     for j in 0..n {
         for i in (j + 2)..n {
             t[(i, j)] = 0.0;
@@ -47,6 +64,18 @@ pub(crate) fn real_schur(a: &DMatrix<f64>) -> Result<RealSchur, String> {
         i += 1;
     }
     Ok(RealSchur { q, t, blocks })
+}
+
+/// A deterministic pseudo-random orthogonal matrix (Q factor of a xorshift-filled matrix).
+fn pseudo_random_orthogonal(n: usize, seed: u64) -> DMatrix<f64> {
+    let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    let m = DMatrix::from_fn(n, n, |_, _| {
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        (state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    });
+    m.qr().q()
 }
 
 /// Eigenvalues of `A` read off its real Schur form (used to check stability of results).
@@ -361,5 +390,24 @@ mod tests {
         let a = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 0.0, 3.0]);
         let b = DMatrix::from_row_slice(1, 1, &[-1.0]);
         assert!(sylvester(&a, &b, &DMatrix::from_element(2, 1, 1.0)).is_err());
+    }
+
+    #[test]
+    fn schur_fallback_on_cyclic_permutation() {
+        // nalgebra's Schur alone does not converge on the 8-cycle; the fallback must, and the
+        // Lyapunov solve on P - 2I must then be accurate.
+        for n in [3usize, 8, 12] {
+            let p = DMatrix::from_fn(n, n, |i, j| if i == (j + 1) % n { 1.0 } else { 0.0 });
+            let s = real_schur(&p).unwrap();
+            assert!((&s.q * &s.t * s.q.transpose() - &p).amax() < 1e-13);
+            let a = p - DMatrix::identity(n, n) * 2.0;
+            let q = DMatrix::identity(n, n);
+            let x = lyap(&a, &q).unwrap();
+            assert!(lyap_residual(&a, &q, &x) < 1e-14);
+            // eigenvalues are the n-th roots of unity
+            for z in eigvals(&s.t).unwrap() {
+                assert!((z.norm() - 1.0).abs() < 1e-12);
+            }
+        }
     }
 }

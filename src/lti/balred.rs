@@ -110,6 +110,9 @@ fn empty_like(sys: &StateSpace, d: DMatrix<f64>) -> StateSpace {
 /// feedthrough `D`; `G_u` has all poles in Re > 0 and `D = 0`. Errors if `A` has
 /// eigenvalues on (or numerically indistinguishable from) the imaginary axis.
 ///
+/// The state coordinates of the parts are new (orthogonal and diagonal transformations of
+/// the original ones); only the input-output behaviour is preserved.
+///
 /// Method: diagonal balancing; `S = sign(A)`; `n_u = (n + tr S)/2`; the leading left
 /// singular vectors of `(I + S)/2` are an orthonormal basis of the unstable invariant
 /// subspace, completing it orthogonally gives `[[A_u, A_us], [0, A_s]]`; the Sylvester
@@ -628,5 +631,40 @@ mod tests {
                 .iter()
                 .all(|z| z.re < 0.0));
         }
+    }
+
+    #[test]
+    fn degenerate_cases() {
+        let mut rng = Rng::new(5);
+        // purely unstable: the stable part is a static gain carrying D
+        let gu = modal_system(&mut rng, &[(2.0, 10.0), (1.0, 0.0)], 1, 1, 1.0);
+        let (s, u) = stable_unstable_split(&gu).unwrap();
+        assert_eq!((s.order(), u.order()), (0, 3));
+        assert_eq!(s.d, gu.d);
+        assert!(u.d.amax() == 0.0);
+        let ws = logspace(1e-1, 1e3, 200);
+        assert!(max_rel_diff(&gu, &sum_sys(&s, &u), &ws) < 1e-12);
+        let r = balred(&gu, 3).unwrap();
+        assert_eq!((r.sys.order(), r.n_unstable, r.hankel_sv.len()), (3, 3, 0));
+        assert!(balred(&gu, 2).is_err());
+        // order >= n: no truncation, same response
+        let g = modal_system(
+            &mut rng,
+            &[(-2.0, 10.0), (-1.0, 0.0), (3.0, 0.0)],
+            2,
+            2,
+            10.0,
+        );
+        let r = balred(&g, 10).unwrap();
+        assert_eq!(r.sys.order(), 4);
+        assert!(max_rel_diff(&g, &r.sys, &ws) < 1e-12);
+        // eigenvalue on the imaginary axis: the split must refuse
+        let osc = StateSpace::unnamed(
+            DMatrix::from_row_slice(2, 2, &[0.0, 5.0, -5.0, 0.0]),
+            DMatrix::from_element(2, 1, 1.0),
+            DMatrix::from_element(1, 2, 1.0),
+            DMatrix::zeros(1, 1),
+        );
+        assert!(stable_unstable_split(&osc).is_err());
     }
 }

@@ -487,4 +487,18 @@ mod tests {
         let sd = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![-1.0, 1.0, 1.0, -1.0]));
         assert!((s - &v * sd * &vi).amax() < 1e-10);
     }
+
+    #[test]
+    fn failures_are_reported() {
+        let a = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, -1.0]);
+        let q = DMatrix::identity(2, 2);
+        // unstable mode not reachable from the input: no stabilising solution
+        let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
+        assert!(care(&a, &b, &q, &DMatrix::identity(1, 1)).is_err());
+        // R must be positive definite
+        let b = DMatrix::from_row_slice(2, 1, &[1.0, 1.0]);
+        assert!(care(&a, &b, &q, &DMatrix::from_element(1, 1, -1.0)).is_err());
+        // shape mismatch
+        assert!(care(&a, &b, &DMatrix::identity(3, 3), &DMatrix::identity(1, 1)).is_err());
+    }
 }

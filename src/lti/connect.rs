@@ -183,7 +183,7 @@ fn unique_index<'a>(names: &'a [String], what: &str) -> Result<HashMap<&'a str, 
 }
 
 /// `x * s` where `s` is sparse: skips the zeros of `s` (network matrices are mostly zero).
-fn sparse_right(x: &DMatrix<f64>, s: &DMatrix<f64>) -> DMatrix<f64> {
+pub fn sparse_right(x: &DMatrix<f64>, s: &DMatrix<f64>) -> DMatrix<f64> {
     let mut out = DMatrix::zeros(x.nrows(), s.ncols());
     for col in 0..s.ncols() {
         for row in 0..s.nrows() {
@@ -197,7 +197,7 @@ fn sparse_right(x: &DMatrix<f64>, s: &DMatrix<f64>) -> DMatrix<f64> {
 }
 
 /// `s * x` where `s` is sparse.
-fn sparse_left(s: &DMatrix<f64>, x: &DMatrix<f64>) -> DMatrix<f64> {
+pub fn sparse_left(s: &DMatrix<f64>, x: &DMatrix<f64>) -> DMatrix<f64> {
     sparse_right(&x.transpose(), &s.transpose()).transpose()
 }
 

@@ -218,7 +218,8 @@ pub unsafe fn instantiate<M: CoSimModel>(
                 inst.log_event("fmi2Instantiate: -> Instantiated");
                 Box::into_raw(Box::new(inst)).cast()
             }
-            Err((ctx, msg)) => {
+            Err(e) => {
+                let (ctx, msg) = *e;
                 ctx.log_status(fmi2Error, &format!("fmi2Instantiate: {msg}"));
                 ptr::null_mut()
             }

@@ -141,7 +141,7 @@ impl<M: CoSimModel> Instance<M> {
         resource_dir: Option<std::path::PathBuf>,
         logger: Logger,
         guid: String,
-    ) -> Result<Self, (Context, String)> {
+    ) -> Result<Self, Box<(Context, String)>> {
         let ctx = Context {
             instance_name,
             resource_dir,
@@ -150,15 +150,13 @@ impl<M: CoSimModel> Instance<M> {
         };
         let layout = Layout::new(M::Vars::declarations());
         if let Err(errs) = layout.check() {
-            return Err((
-                ctx,
-                format!("invalid variable declarations: {}", errs.join("; ")),
-            ));
+            let msg = format!("invalid variable declarations: {}", errs.join("; "));
+            return Err(Box::new((ctx, msg)));
         }
         let vars = M::Vars::with_start_values();
         let model = match M::instantiate(&ctx) {
             Ok(m) => m,
-            Err(e) => return Err((ctx, format!("model instantiation failed: {e}"))),
+            Err(e) => return Err(Box::new((ctx, format!("model instantiation failed: {e}")))),
         };
         Ok(Instance {
             model,

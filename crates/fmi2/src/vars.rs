@@ -389,7 +389,7 @@ fn format_num(kind: VarKind, v: f64) -> String {
     if kind == VarKind::Integer {
         format!("{}", v as i64)
     } else {
-        format!("{v}")
+        format!("{v:?}")
     }
 }
 
@@ -416,7 +416,7 @@ impl Value {
 impl fmt::Display for Value {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Value::Real(x) => write!(f, "{x}"),
+            Value::Real(x) => write!(f, "{x:?}"),
             Value::Integer(x) => write!(f, "{x}"),
             Value::Boolean(x) => write!(f, "{x}"),
             Value::String(x) => write!(f, "{x:?}"),

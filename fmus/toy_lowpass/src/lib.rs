@@ -61,7 +61,10 @@ impl CoSimModel for LowPass {
     };
 
     fn instantiate(ctx: &Context) -> Result<Self, String> {
-        ctx.log("logModel", "instantiated");
+        ctx.log(
+            "logModel",
+            &format!("instantiated, resources: {:?}", ctx.resource_dir()),
+        );
         Ok(LowPass { steps: 0 })
     }
 
@@ -99,6 +102,12 @@ impl CoSimModel for LowPass {
         h: f64,
         _ctx: &Context,
     ) -> Result<StepResult, String> {
+        if vars.u.abs() > 1e12 {
+            return Err(format!(
+                "input 'u' = {} is outside the physical range [-1e12, 1e12]",
+                vars.u
+            ));
+        }
         if vars.max_step > 0.0 && h > vars.max_step {
             return Ok(StepResult::Discard(format!(
                 "step size {h} exceeds max_step = {} (valid range (0, {}])",

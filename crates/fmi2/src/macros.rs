@@ -35,6 +35,20 @@
 /// `description: "..."`, `depends_on: [input_a, input_b]` (outputs only; `[]` = depends on
 /// nothing, omitted = depends on all inputs). Array elements are exposed as `name[1]` ..
 /// `name[N]`.
+///
+/// Mistakes are compile errors, e.g. an unknown attribute or an Integer start on a Real:
+///
+/// ```compile_fail
+/// rijke_fmi2::variables! { struct V { x: Real { causality: input, strat: 0.0 } } }
+/// ```
+///
+/// ```compile_fail
+/// rijke_fmi2::variables! { struct V { x: Real { causality: input, start: 1 } } }
+/// ```
+///
+/// Inconsistent combinations (a start value on a calculated output, a missing start on an
+/// input, an undefined unit, `depends_on` naming a non-input...) are reported by
+/// [`check_model`](crate::check_model) and at instantiation.
 #[macro_export]
 macro_rules! variables {
     (

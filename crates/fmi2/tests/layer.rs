@@ -56,7 +56,10 @@ impl CoSimModel for Plant {
         ],
         ..ModelInfo::new("demo_plant", "DemoPlant")
     };
-    fn instantiate(_ctx: &Context) -> Result<Self, String> {
+    fn instantiate(ctx: &Context) -> Result<Self, String> {
+        if ctx.instance_name() == "fail" {
+            return Err("cannot open resources/plant.json".into());
+        }
         Ok(Plant { n: 0 })
     }
     fn initialize(&mut self, v: &mut PlantVars, _t: f64, _c: &Context) -> Result<(), String> {
@@ -367,4 +370,52 @@ fn panic_in_model_is_contained_and_fatal() {
     // c_speed computed at initialization:
     let v = PlantVars::with_start_values();
     assert!(v.T_us > 0.0);
+}
+
+unsafe extern "C" fn store_logger(
+    env: fmi2ComponentEnvironment,
+    _name: fmi2String,
+    _status: fmi2Status,
+    _category: fmi2String,
+    _fmt: fmi2String,
+    msg: *const c_char,
+) {
+    // SAFETY: env points to the test's String; msg is NUL-terminated.
+    unsafe {
+        let out = &mut *(env as *mut String);
+        out.push_str(&std::ffi::CStr::from_ptr(msg).to_string_lossy());
+        out.push('\n');
+    }
+}
+
+#[cfg(all(target_os = "linux", target_arch = "x86_64"))]
+#[test]
+fn failing_model_instantiate_returns_null_and_logs() {
+    let mut log = String::new();
+    let cb = fmi2CallbackFunctions {
+        // SAFETY: x86_64 SysV: a 6-argument callee receives the first vararg (see abi.rs).
+        logger: Some(unsafe {
+            std::mem::transmute::<SixArgs, fmi2CallbackLogger>(store_logger as SixArgs)
+        }),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: &mut log as *mut String as *mut c_void,
+    };
+    let name = CString::new("fail").unwrap();
+    let guid = CString::new(rijke_fmi2::guid::<Plant>()).unwrap();
+    // SAFETY: valid arguments.
+    let c = unsafe {
+        rijke_fmi2::ffi::instantiate::<Plant>(
+            name.as_ptr(),
+            1,
+            guid.as_ptr(),
+            ptr::null(),
+            &cb,
+            0,
+            0,
+        )
+    };
+    assert!(c.is_null());
+    assert!(log.contains("cannot open resources/plant.json"), "{log}");
 }

@@ -3,5 +3,6 @@
 
 pub mod fmi2;
 pub mod lti;
+pub mod plant;
 pub mod plot;
 pub mod rig;

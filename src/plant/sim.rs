@@ -1,0 +1,236 @@
+//! The nonlinear time-domain plant: the exact linear network, saturation of each grid's
+//! heat-release input, white noise at each grid's downstream velocity.
+//!
+//! Saturation scheme (spec section 7): the whole linear loop, heat release `q` driven by
+//! `u_us` itself, stays inside the exact propagation; only the dead-zone excess
+//! `d = u_us - sat(u_us)` is fed back, held over each internal step. `d` is zero until a
+//! grid saturates, so the linear regime is exact and only the saturated part carries a
+//! hold error (measured against finer internal steps in the tests).
+
+use super::config::PlantConfig;
+use super::exact::Propagator;
+use super::initial::initial_state;
+use super::noise::Noise;
+use crate::rig::modal::{mic_basis, CONTROLLED};
+use crate::rig::network::{self, Network};
+use crate::rig::params::{N_SPEAKERS, N_TUBES};
+use nalgebra::DVector;
+use serde::{Deserialize, Serialize};
+
+/// Relative tolerance for treating a step as a whole number of internal steps.
+const STEP_TOL: f64 = 1e-9;
+
+/// Everything that evolves: restore it and the plant continues bit-identically.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct PlantState {
+    pub time: f64,
+    /// State in the propagator's decoupled coordinates.
+    pub z: Vec<f64>,
+    pub noise: Noise,
+}
+
+/// The time-domain plant.
+#[derive(Clone, Debug)]
+pub struct Plant {
+    cfg: PlantConfig,
+    prop: Propagator,
+    z: DVector<f64>,
+    u: DVector<f64>,
+    noise: Noise,
+    time: f64,
+    idx_v: [usize; N_SPEAKERS],
+    idx_n: [usize; N_TUBES],
+    idx_d: [usize; N_TUBES],
+    out_p: [usize; N_TUBES],
+    out_u: [usize; N_TUBES],
+    /// Latest outputs.
+    p_mic: [f64; N_TUBES],
+    u_us: [f64; N_TUBES],
+    e_modal: [DVector<f64>; 3],
+}
+
+fn index(names: &[String], name: &str) -> Result<usize, String> {
+    names
+        .iter()
+        .position(|s| s == name)
+        .ok_or(format!("network has no signal {name}"))
+}
+
+impl Plant {
+    /// Builds the plant (network, decomposition, discretisation, initial state).
+    pub fn new(cfg: PlantConfig) -> Result<Self, String> {
+        cfg.validate()?;
+        let net: Network = network::build(&cfg.rig, cfg.rig.speakers.gain)?;
+        let prop = Propagator::new(&net, cfg.internal_dt());
+        let ss = &net.ss;
+        let mut idx_v = [0; N_SPEAKERS];
+        for (j, v) in idx_v.iter_mut().enumerate() {
+            *v = index(&ss.inputs, &network::v_act(&(j + 1).to_string()))?;
+        }
+        let (mut idx_n, mut idx_d, mut out_p, mut out_u) =
+            ([0; N_TUBES], [0; N_TUBES], [0; N_TUBES], [0; N_TUBES]);
+        for k in 0..N_TUBES {
+            let l = (k + 1).to_string();
+            idx_n[k] = index(&ss.inputs, &network::noise(&l))?;
+            idx_d[k] = index(&ss.inputs, &network::excess(&l))?;
+            out_p[k] = index(&ss.outputs, &network::p_mic(&l))?;
+            out_u[k] = index(&ss.outputs, &network::u_us(&l))?;
+        }
+        // The explicit dead-zone update needs u_us free of direct feedthrough from d.
+        for &i in &out_u {
+            for &j in &idx_d {
+                if prop.feedthrough(i, j) != 0.0 {
+                    return Err("u_us has direct feedthrough from the dead-zone input".into());
+                }
+            }
+        }
+        let z = initial_state(&cfg, &net, &prop)?;
+        let mut plant = Plant {
+            noise: Noise::new(cfg.noise_seed, cfg.noise_rms, N_TUBES),
+            u: DVector::zeros(ss.n_inputs()),
+            prop,
+            z,
+            time: 0.0,
+            idx_v,
+            idx_n,
+            idx_d,
+            out_p,
+            out_u,
+            p_mic: [0.0; N_TUBES],
+            u_us: [0.0; N_TUBES],
+            e_modal: CONTROLLED.map(mic_basis),
+            cfg,
+        };
+        plant.prepare_inputs(0.0);
+        plant.update_outputs();
+        Ok(plant)
+    }
+
+    pub fn config(&self) -> &PlantConfig {
+        &self.cfg
+    }
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// Microphone pressures (Pa) at the current time.
+    pub fn p_mic(&self) -> &[f64; N_TUBES] {
+        &self.p_mic
+    }
+    /// Heat-release inputs before saturation (m/s).
+    pub fn u_us(&self) -> &[f64; N_TUBES] {
+        &self.u_us
+    }
+    /// Modal pressures cos 5, sin 5, cos 6 (Pa): `e_mic^T p_mic`.
+    pub fn modal_pressures(&self) -> [f64; 3] {
+        let p = DVector::from_row_slice(&self.p_mic);
+        [0, 1, 2].map(|i| self.e_modal[i].dot(&p))
+    }
+    /// Sizes of the independently propagated components.
+    pub fn component_sizes(&self) -> Vec<usize> {
+        self.prop.component_sizes()
+    }
+
+    /// Changes the noise level from now on (the random sequence itself is unchanged).
+    pub fn set_noise_rms(&mut self, rms: f64) {
+        self.cfg.noise_rms = rms;
+        self.noise.set_rms(rms);
+    }
+
+    /// Advances by `h > 0` with the speaker voltages `v_act` held.
+    pub fn step(&mut self, v_act: &[f64; N_SPEAKERS], h: f64) -> Result<(), String> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!("step size {h} must be finite and > 0"));
+        }
+        if let Some(j) = v_act.iter().position(|v| !v.is_finite()) {
+            return Err(format!("v_act[{}] = {} is not finite", j + 1, v_act[j]));
+        }
+        for (j, &i) in self.idx_v.iter().enumerate() {
+            self.u[i] = v_act[j];
+        }
+        let dt = self.cfg.internal_dt();
+        // Whole internal steps, then a remainder computed from h (not from absolute times) so
+        // that a fixed communication step reuses one discretisation.
+        let ratio = h / dt;
+        let mut whole = ratio.round();
+        if (ratio - whole).abs() > STEP_TOL * ratio.max(1.0) {
+            whole = ratio.floor();
+        }
+        let remainder = h - whole * dt;
+        let t0 = self.time;
+        for k in 0..whole as u64 {
+            self.internal_step(t0 + k as f64 * dt, dt);
+        }
+        if whole * dt < h && remainder > STEP_TOL * dt {
+            self.internal_step(t0 + whole * dt, remainder);
+        }
+        self.time = t0 + h;
+        self.prepare_inputs(self.time);
+        self.update_outputs();
+        if self.z.iter().any(|v| !v.is_finite()) {
+            return Err(format!(
+                "the plant state is not finite at t = {}",
+                self.time
+            ));
+        }
+        Ok(())
+    }
+
+    fn internal_step(&mut self, t: f64, dt: f64) {
+        self.prepare_inputs(t);
+        self.prop.step(&mut self.z, &self.u, dt);
+    }
+
+    /// Noise sample and dead-zone excess for the interval starting at `t`. The noise is a
+    /// function of absolute time (sample `floor(t / noise_dt)`), whatever the stepping.
+    fn prepare_inputs(&mut self, t: f64) {
+        let k = (t / self.cfg.noise_dt + 1e-6).floor().max(0.0) as u64;
+        self.noise.advance_to(k);
+        for (t, &i) in self.idx_n.iter().enumerate() {
+            self.u[i] = self.noise.value[t];
+        }
+        for &i in &self.idx_d {
+            self.u[i] = 0.0;
+        }
+        let s = self.cfg.u_sat;
+        for t in 0..N_TUBES {
+            let uu = self.prop.output(self.out_u[t], &self.z, &self.u);
+            self.u_us[t] = uu;
+            self.u[self.idx_d[t]] = uu - uu.clamp(-s, s);
+        }
+    }
+
+    fn update_outputs(&mut self) {
+        for t in 0..N_TUBES {
+            self.p_mic[t] = self.prop.output(self.out_p[t], &self.z, &self.u);
+        }
+    }
+
+    /// A snapshot of everything that evolves.
+    pub fn state(&self) -> PlantState {
+        PlantState {
+            time: self.time,
+            z: self.z.iter().copied().collect(),
+            noise: self.noise.clone(),
+        }
+    }
+
+    /// Restores a snapshot taken from a plant with the same configuration.
+    pub fn restore(&mut self, s: &PlantState) -> Result<(), String> {
+        if s.z.len() != self.z.len() {
+            return Err(format!(
+                "state has {} entries, the plant {}",
+                s.z.len(),
+                self.z.len()
+            ));
+        }
+        if s.z.iter().any(|v| !v.is_finite()) || !s.time.is_finite() {
+            return Err("state contains non-finite values".into());
+        }
+        self.time = s.time;
+        self.z.copy_from_slice(&s.z);
+        self.noise = s.noise.clone();
+        self.prepare_inputs(self.time);
+        self.update_outputs();
+        Ok(())
+    }
+}

@@ -1,0 +1,277 @@
+//! The time-domain plant against the eigenvalues, its own refinement, and its contracts.
+
+use nalgebra::DVector;
+use rijke::plant::{Plant, PlantConfig};
+use rijke::rig::analysis::{eigen_rows, half_wave_family};
+use rijke::rig::modal::{mic_basis, Azimuthal};
+use rijke::rig::symmetry::block;
+use rijke::rig::RigParams;
+
+const H: f64 = 1.0 / 8192.0;
+
+fn modal(p: &Plant, az: Azimuthal) -> f64 {
+    mic_basis(az).dot(&DVector::from_row_slice(p.p_mic()))
+}
+
+/// Least-squares slope of ln(RMS) over consecutive windows.
+fn growth_rate(samples: &[f64], dt: f64, window: usize) -> f64 {
+    let pts: Vec<(f64, f64)> = samples
+        .chunks(window)
+        .filter(|c| c.len() == window)
+        .enumerate()
+        .map(|(k, c)| {
+            let rms = (c.iter().map(|v| v * v).sum::<f64>() / window as f64).sqrt();
+            ((k as f64 + 0.5) * window as f64 * dt, rms.ln())
+        })
+        .collect();
+    let n = pts.len() as f64;
+    let (sx, sy) = pts.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0, b + p.1));
+    let (mx, my) = (sx / n, sy / n);
+    let num: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let den: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    num / den
+}
+
+#[test]
+fn unsaturated_growth_rates_equal_the_eigenvalues() {
+    let cfg = PlantConfig {
+        u_sat: 1e6,
+        noise_rms: 1e-3,
+        a0: [0.0; 3],
+        ..PlantConfig::default()
+    };
+    let mut plant = Plant::new(cfg.clone()).unwrap();
+    let pats = [
+        Azimuthal::cos(4),
+        Azimuthal::cos(5),
+        Azimuthal::sin(5),
+        Azimuthal::cos(6),
+    ];
+    let mut series: Vec<Vec<f64>> = vec![Vec::new(); pats.len()];
+    let steps = (6.0 / H) as usize;
+    for k in 0..steps {
+        if k == (0.3 / H) as usize {
+            plant.set_noise_rms(0.0);
+        }
+        plant.step(&[0.0; 6], H).unwrap();
+        if plant.time() >= 2.0 {
+            for (s, &az) in series.iter_mut().zip(&pats) {
+                s.push(modal(&plant, az));
+            }
+        }
+    }
+    let fam = half_wave_family(&eigen_rows(&cfg.rig).unwrap());
+    for (s, az) in series.iter().zip(pats) {
+        let fitted = growth_rate(s, H, 1024);
+        let eig = fam
+            .iter()
+            .find(|r| {
+                r.m == Some(az.m)
+                    && r.trig
+                        == Some(if az.m == 5 && az == Azimuthal::sin(5) {
+                            "sin"
+                        } else {
+                            "cos"
+                        })
+            })
+            .unwrap()
+            .growth_rate;
+        println!("{az}: fitted {fitted:.4} 1/s, eigenvalue {eig:.4} 1/s");
+        assert!(
+            (fitted - eig).abs() < 0.02,
+            "{az}: fitted {fitted} vs eigenvalue {eig}"
+        );
+    }
+}
+
+fn run(cfg: &PlantConfig, seconds: f64) -> Vec<[f64; 3]> {
+    let mut plant = Plant::new(cfg.clone()).unwrap();
+    (0..(seconds / H) as usize)
+        .map(|_| {
+            plant.step(&[0.0; 6], H).unwrap();
+            plant.modal_pressures()
+        })
+        .collect()
+}
+
+/// Mean frequency from the zero crossings (linear interpolation) of component `i`.
+fn frequency(x: &[[f64; 3]], i: usize, from: usize) -> f64 {
+    let mut crossings = Vec::new();
+    for k in from + 1..x.len() {
+        let (a, b) = (x[k - 1][i], x[k][i]);
+        if a <= 0.0 && b > 0.0 {
+            crossings.push((k - 1) as f64 + a / (a - b));
+        }
+    }
+    let n = crossings.len() - 1;
+    n as f64 / ((crossings[n] - crossings[0]) * H)
+}
+
+fn envelope(x: &[[f64; 3]], i: usize, from: usize) -> f64 {
+    x[from..].iter().map(|m| m[i].abs()).fold(0.0, f64::max)
+}
+
+#[test]
+fn saturated_regime_converges_with_finer_internal_steps() {
+    // Into the cos 6 limit cycle (saturated from about 3 s on).
+    let secs = 6.0;
+    let runs: Vec<Vec<[f64; 3]>> = [1, 4, 16]
+        .iter()
+        .map(|&s| {
+            run(
+                &PlantConfig {
+                    substeps: s,
+                    ..PlantConfig::default()
+                },
+                secs,
+            )
+        })
+        .collect();
+    let from = ((secs - 1.0) / H) as usize;
+    let amp: Vec<f64> = runs.iter().map(|r| envelope(r, 2, from)).collect();
+    let err = |a: &Vec<[f64; 3]>, b: &Vec<[f64; 3]>| {
+        a[from..]
+            .iter()
+            .zip(&b[from..])
+            .map(|(x, y)| (x[2] - y[2]).abs())
+            .fold(0.0, f64::max)
+    };
+    let (e1, e4) = (err(&runs[0], &runs[2]), err(&runs[1], &runs[2]));
+    let freq: Vec<f64> = runs.iter().map(|r| frequency(r, 2, from)).collect();
+    println!(
+        "limit cycle cos6: {:.3} / {:.3} / {:.3} Pa, {:.4} / {:.4} / {:.4} Hz (1 / 4 / 16 substeps); \
+         max deviation from 16 substeps over the last second: {e1:.3} Pa (1), {e4:.3} Pa (4)",
+        amp[0], amp[1], amp[2], freq[0], freq[1], freq[2]
+    );
+    assert!(
+        amp[2] > 300.0,
+        "the cos 6 mode saturates into a limit cycle"
+    );
+    assert!(
+        (amp[0] - amp[2]).abs() / amp[2] < 0.01,
+        "amplitude within 1 %"
+    );
+    assert!((freq[0] - freq[2]).abs() < 0.05, "frequency within 0.05 Hz");
+    assert!(
+        e4 < 0.5 * e1,
+        "the hold error shrinks with the internal step"
+    );
+}
+
+#[test]
+fn state_restore_continues_bit_identically() {
+    let mut a = Plant::new(PlantConfig::default()).unwrap();
+    for _ in 0..2000 {
+        a.step(&[0.1, -0.2, 0.0, 0.3, 0.0, 0.05], H).unwrap();
+    }
+    let snap = a.state();
+    let json = serde_json::to_string(&snap).unwrap();
+    let mut b = Plant::new(PlantConfig::default()).unwrap();
+    b.restore(&serde_json::from_str(&json).unwrap()).unwrap();
+    for k in 0..500 {
+        let v = [0.01 * k as f64, 0.0, 0.0, 0.0, -0.2, 0.0];
+        a.step(&v, H).unwrap();
+        b.step(&v, H).unwrap();
+        assert_eq!(a.p_mic().map(f64::to_bits), b.p_mic().map(f64::to_bits));
+    }
+}
+
+#[test]
+fn stepping_is_independent_of_the_communication_grid() {
+    let mut a = Plant::new(PlantConfig::default()).unwrap();
+    let mut b = Plant::new(PlantConfig::default()).unwrap();
+    for _ in 0..300 {
+        a.step(&[0.2; 6], 3.0 * H).unwrap();
+        for _ in 0..3 {
+            b.step(&[0.2; 6], H).unwrap();
+        }
+    }
+    assert_eq!(a.p_mic().map(f64::to_bits), b.p_mic().map(f64::to_bits));
+    // A step that is not a multiple of the internal step is accepted and stays close.
+    let mut c = Plant::new(PlantConfig::default()).unwrap();
+    let h = 1e-4;
+    for _ in 0..1000 {
+        c.step(&[0.2; 6], h).unwrap();
+    }
+    assert!((c.time() - 0.1).abs() < 1e-12);
+    assert!(c.p_mic().iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn noise_is_deterministic_and_has_the_set_rms() {
+    let cfg = PlantConfig {
+        a0: [0.0; 3],
+        noise_rms: 1e-3,
+        ..PlantConfig::default()
+    };
+    let x = run(&cfg, 0.2);
+    let y = run(&cfg, 0.2);
+    assert_eq!(x, y);
+    let z = run(
+        &PlantConfig {
+            noise_seed: 2,
+            ..cfg.clone()
+        },
+        0.2,
+    );
+    assert_ne!(x, z);
+    let mut n = rijke::plant::noise::Noise::new(7, 0.5, 12);
+    let mut sum2 = 0.0;
+    let count = 20_000;
+    for k in 0..count {
+        n.advance_to(k);
+        sum2 += n.value.iter().map(|v| v * v).sum::<f64>();
+    }
+    let rms = (sum2 / (12 * count) as f64).sqrt();
+    assert!((rms - 0.5).abs() < 0.01, "rms {rms}");
+}
+
+#[test]
+fn structural_zero_modes_are_not_excited_by_any_input() {
+    let p = RigParams::hot();
+    for az in [Azimuthal::cos(0), Azimuthal::cos(5), Azimuthal::cos(6)] {
+        let b = block(&p, az, Some(az), 400.0).unwrap();
+        let svd = b.ss.a.clone().svd(true, false);
+        let (k, smin) = svd
+            .singular_values
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.partial_cmp(b.1).unwrap())
+            .unwrap();
+        let smax = svd.singular_values.max();
+        assert!(smin / smax < 1e-12, "{az}: a zero eigenvalue");
+        let w = svd.u.as_ref().unwrap().column(k); // left null vector
+        for (j, name) in b.ss.inputs.iter().enumerate() {
+            let col = b.ss.b.column(j);
+            let proj = w.dot(&col).abs() / col.norm();
+            assert!(
+                proj < 1e-9,
+                "{az}: input {name} excites the slug mode ({proj:e})"
+            );
+        }
+    }
+}
+
+#[test]
+fn bad_configuration_and_inputs_are_reported() {
+    let err = Plant::new(PlantConfig {
+        u_sat: 0.0,
+        ..PlantConfig::default()
+    })
+    .unwrap_err();
+    assert!(err.contains("u_sat"), "{err}");
+    let mut rig = RigParams::hot();
+    rig.tubes[3].xg = 0.5;
+    let err = Plant::new(PlantConfig {
+        rig,
+        ..PlantConfig::default()
+    })
+    .unwrap_err();
+    assert!(err.contains("xg"), "{err}");
+    let mut p = Plant::new(PlantConfig::default()).unwrap();
+    let before = p.state();
+    let err = p.step(&[f64::NAN, 0.0, 0.0, 0.0, 0.0, 0.0], H).unwrap_err();
+    assert!(err.contains("v_act[1]"), "{err}");
+    assert_eq!(p.state(), before, "a rejected step changes nothing");
+    assert!(p.step(&[0.0; 6], -1.0).is_err());
+}

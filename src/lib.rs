@@ -2,6 +2,7 @@
 //! the modal LQG controller design, and FMI 2.0 Co-Simulation export.
 
 pub mod fmi2;
+pub mod fmu;
 pub mod lti;
 pub mod plant;
 pub mod plot;

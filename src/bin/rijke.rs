@@ -52,6 +52,11 @@ impl ModelOpts {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Build the FMU binaries (cargo, profile `fmu`) and write AnnularRijke.fmu and ModalLQG.fmu.
+    Package {
+        #[arg(long, default_value = "target/fmu")]
+        out_dir: PathBuf,
+    },
     /// All eigenvalues of the complete model, with the half-wave family of Fig. 12.
     Eig {
         #[command(flatten)]
@@ -117,6 +122,13 @@ fn run(cli: Cli) -> Result<()> {
             None,
         ),
         Some(Command::Eig { model, json, plot }) => eig(&model, json, plot),
+        Some(Command::Package { out_dir }) => {
+            for f in rijke::fmu::package_all(&out_dir).map_err(anyhow::Error::msg)? {
+                let size = std::fs::metadata(&f).map(|m| m.len()).unwrap_or(0);
+                println!("wrote {} ({:.1} kB)", f.display(), size as f64 / 1e3);
+            }
+            Ok(())
+        }
         Some(Command::ExportSs {
             model,
             speaker_gain,

@@ -1,6 +1,7 @@
 //! Annular Rijke tube (Gelbert, Moeck, Paschereit, King 2012): the acoustic network model,
 //! the modal LQG controller design, and FMI 2.0 Co-Simulation export.
 
+pub mod control;
 pub mod fmi2;
 pub mod lti;
 pub mod plot;

@@ -1,0 +1,172 @@
+//! The complete design pipeline (model -> three sampled controllers) and its serialisable
+//! result, the `Design` the runtime and the `rijke design` command use.
+
+use super::discrete::{EstimatorForm, Method};
+use super::modal::{minimal_model, staircase_order, symmetry_model};
+use super::synth::{synthesise, ContinuousDesign};
+use crate::lti::freq::eval;
+use crate::lti::StateSpace;
+use crate::rig::modal::{act_basis, mic_basis, Azimuthal, CONTROLLED};
+use crate::rig::network;
+use crate::rig::params::RigParams;
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Controller sample rate (paper Sect. 2).
+pub const SAMPLE_RATE_HZ: f64 = 8192.0;
+/// Speaker gain of the plant at run time (m/(s V)); synthesis uses 1, so the modal
+/// actuation is divided by this to give volts.
+pub const ACTUATION_SCALE: f64 = 400.0;
+/// Speaker gain used for synthesis (paper Sect. 4: all variables of similar size).
+pub const DESIGN_SPEAKER_GAIN: f64 = 1.0;
+/// Chosen discretisation (see the crate README / `rijke design` output for the comparison).
+pub const METHOD: Method = Method::Tustin;
+
+/// State orders along the pipeline.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Orders {
+    /// The projection of the complete model (Eq. 17).
+    pub projection: usize,
+    /// The symmetry block with its modal speaker.
+    pub symmetry_block: usize,
+    /// Structural zero removed.
+    pub minimal: usize,
+    /// Staircase `minreal` on the symmetry block (cross-check; must equal `minimal`).
+    pub staircase_minreal: usize,
+    pub reduced: usize,
+    pub n_unstable: usize,
+}
+
+/// One controlled mode.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ModeDesign {
+    pub pattern: Azimuthal,
+    /// `5c`, `5s`, `6c`.
+    pub label: String,
+    /// Microphone base vector (12).
+    pub e_mic: Vec<f64>,
+    /// Speaker base vector (6).
+    pub e_act: Vec<f64>,
+    pub orders: Orders,
+    /// The continuous design on the reduced model (shared by cos and sin m = 5).
+    pub continuous: ContinuousDesign,
+    /// The sampled controller (runtime form).
+    pub controller: EstimatorForm,
+}
+
+/// Everything the runtime needs, plus the provenance of the design.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Design {
+    pub sample_rate_hz: f64,
+    /// Runtime divides the modal actuation by this (volts = e_act v_m / scale).
+    pub actuation_scale: f64,
+    pub method: Method,
+    /// The rig the design was made for.
+    pub params: RigParams,
+    /// FNV-1a 64 (hex) of the f64 bytes of A, B, C, D of the complete model at the runtime
+    /// speaker gain: identifies the plant the controllers were designed for.
+    pub plant_hash: String,
+    /// Largest relative difference between the cos and sin m = 5 modal frequency responses
+    /// (they share one controller; symmetry makes them equal up to round-off).
+    pub sin_cos_mismatch: f64,
+    pub modes: Vec<ModeDesign>,
+}
+
+/// FNV-1a 64 over the little-endian bytes of the matrices (column-major).
+pub fn fnv1a64(mats: &[&DMatrix<f64>]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for m in mats {
+        for x in m.iter() {
+            for b in x.to_le_bytes() {
+                h ^= b as u64;
+                h = h.wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        }
+    }
+    format!("{h:016x}")
+}
+
+/// Hash of the complete model of `p` at the runtime speaker gain.
+pub fn plant_hash(p: &RigParams) -> Result<String, String> {
+    let net = network::build(p, ACTUATION_SCALE)?;
+    Ok(fnv1a64(&[&net.ss.a, &net.ss.b, &net.ss.c, &net.ss.d]))
+}
+
+/// Largest `|G1 - G2| / max |G1|` over 100..1000 Hz (step 5 Hz).
+pub fn response_mismatch(g1: &StateSpace, g2: &StateSpace) -> f64 {
+    let mut num: f64 = 0.0;
+    let mut den: f64 = 0.0;
+    for k in 0..=180 {
+        let s = Complex64::new(0.0, 2.0 * PI * (100.0 + 5.0 * k as f64));
+        let (a, b) = (eval(g1, s)[(0, 0)], eval(g2, s)[(0, 0)]);
+        num = num.max((a - b).norm());
+        den = den.max(a.norm());
+    }
+    num / den
+}
+
+/// Full pipeline with the default discretisation.
+pub fn design(p: &RigParams) -> Result<Design, String> {
+    design_with(p, METHOD)
+}
+
+/// Full pipeline: modal models through the symmetry blocks, minimal realisation, balanced
+/// truncation, LQG synthesis (once for m = 5, shared by cos and sin), sampling.
+pub fn design_with(p: &RigParams, method: Method) -> Result<Design, String> {
+    let h = 1.0 / SAMPLE_RATE_HZ;
+    let g = DESIGN_SPEAKER_GAIN;
+    let [c5, s5, c6] = CONTROLLED;
+    let sin_cos_mismatch =
+        response_mismatch(&symmetry_model(p, c5, g)?, &symmetry_model(p, s5, g)?);
+    if sin_cos_mismatch > 1e-6 {
+        return Err(format!(
+            "cos and sin m = 5 modal models differ ({sin_cos_mismatch:e}): asymmetric rig?"
+        ));
+    }
+    let mut modes = Vec::new();
+    let mut shared: Option<(Orders, ContinuousDesign, EstimatorForm)> = None;
+    for az in [c5, s5, c6] {
+        let (orders, cont, ctrl) = match (&shared, az.m) {
+            (Some(x), 5) => x.clone(),
+            _ => {
+                let block = symmetry_model(p, az, g)?;
+                let min = minimal_model(p, az, g)?;
+                let cont = synthesise(&min.sys)?;
+                let ctrl = EstimatorForm::new(&cont.reduced, &cont.k, &cont.l, h, method)?;
+                let orders = Orders {
+                    projection: network::build(p, g)?.ss.order(),
+                    symmetry_block: block.order(),
+                    minimal: min.sys.order(),
+                    staircase_minreal: staircase_order(p, az, g)?,
+                    reduced: cont.reduced.order(),
+                    n_unstable: cont.n_unstable,
+                };
+                let x = (orders, cont, ctrl);
+                if az.m == 5 {
+                    shared = Some(x.clone());
+                }
+                x
+            }
+        };
+        modes.push(ModeDesign {
+            pattern: az,
+            label: az.label(),
+            e_mic: mic_basis(az).iter().copied().collect(),
+            e_act: act_basis(az).iter().copied().collect(),
+            orders,
+            continuous: cont,
+            controller: ctrl,
+        });
+    }
+    Ok(Design {
+        sample_rate_hz: SAMPLE_RATE_HZ,
+        actuation_scale: ACTUATION_SCALE,
+        method,
+        params: p.clone(),
+        plant_hash: plant_hash(p)?,
+        sin_cos_mismatch,
+        modes,
+    })
+}

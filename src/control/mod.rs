@@ -7,3 +7,4 @@ pub mod modal;
 pub mod synth;
 
 pub use design::{design, design_with, Design, ModeDesign};
+pub mod runtime;

@@ -1,0 +1,247 @@
+//! The sampled modal controller as it runs (inside an FMU): no allocation per sample after
+//! construction, no panics on any input, plain `f64` vectors, `Clone`, and its whole state
+//! can be saved and restored.
+//!
+//! Per sample: modal decomposition `p_m = e_mic_m^T p_mic` (Eq. 15), one estimator-form
+//! controller per mode, recombination `v_act = sum_m e_act_m v_m / scale` (Eq. 16).
+//!
+//! **Inactive controllers.** A controller is active iff `enabled && t >= t_on`. While
+//! inactive its estimator keeps running on the measured modal pressure with the applied
+//! input it really has, zero, and its output is not applied: the estimate stays
+//! consistent with the plant, so switching on is bumpless (no transient from a stale
+//! estimate). When active, the applied input is its own command.
+//!
+//! **Bad input.** A non-finite microphone sample is treated as 0 Pa for that sample; if a
+//! controller state ever becomes non-finite it is reset to zero. Neither can panic.
+
+use super::design::Design;
+use super::discrete::EstimatorForm;
+use serde::{Deserialize, Serialize};
+
+/// One mode's sampled controller and its state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ModeRuntime {
+    pub label: String,
+    pub e_mic: [f64; 12],
+    pub e_act: [f64; 6],
+    pub form: EstimatorForm,
+    pub enabled: bool,
+    /// Switch-on time (s).
+    pub t_on: f64,
+    /// Estimator state.
+    pub z: Vec<f64>,
+    /// Scratch for the state update (kept to avoid allocating per sample).
+    #[serde(skip)]
+    scratch: Vec<f64>,
+}
+
+/// The saveable state of a [`ModalController`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ControllerState {
+    pub enabled: Vec<bool>,
+    pub t_on: Vec<f64>,
+    pub z: Vec<Vec<f64>>,
+}
+
+/// All modal controllers together.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ModalController {
+    pub modes: Vec<ModeRuntime>,
+    /// Volts = modal actuation / scale.
+    pub scale: f64,
+    pub h: f64,
+    /// Last modal pressures and modal commands (applied ones; 0 when inactive).
+    pub last_p: Vec<f64>,
+    pub last_v: Vec<f64>,
+}
+
+impl ModalController {
+    /// From a design; every controller disabled, `t_on = 0`.
+    pub fn new(design: &Design) -> Result<Self, String> {
+        let mut modes = Vec::new();
+        for m in &design.modes {
+            let f = &m.controller;
+            let n = f.n;
+            if m.e_mic.len() != 12
+                || m.e_act.len() != 6
+                || f.ad.len() != n * n
+                || f.bu.len() != n
+                || f.by.len() != n
+                || f.cz.len() != n
+            {
+                return Err(format!("design mode {}: inconsistent dimensions", m.label));
+            }
+            let mut e_mic = [0.0; 12];
+            e_mic.copy_from_slice(&m.e_mic);
+            let mut e_act = [0.0; 6];
+            e_act.copy_from_slice(&m.e_act);
+            modes.push(ModeRuntime {
+                label: m.label.clone(),
+                e_mic,
+                e_act,
+                form: f.clone(),
+                enabled: false,
+                t_on: 0.0,
+                z: vec![0.0; n],
+                scratch: vec![0.0; n],
+            });
+        }
+        if !(design.actuation_scale.is_finite() && design.actuation_scale != 0.0) {
+            return Err("actuation scale must be finite and nonzero".into());
+        }
+        let k = modes.len();
+        Ok(ModalController {
+            modes,
+            scale: design.actuation_scale,
+            h: 1.0 / design.sample_rate_hz,
+            last_p: vec![0.0; k],
+            last_v: vec![0.0; k],
+        })
+    }
+
+    /// Enables or disables mode `i` with switch-on time `t_on` (ignored if out of range).
+    pub fn set(&mut self, i: usize, enabled: bool, t_on: f64) {
+        if let Some(m) = self.modes.get_mut(i) {
+            m.enabled = enabled;
+            m.t_on = t_on;
+        }
+    }
+
+    /// Whether mode `i` is active at time `t`.
+    pub fn active(&self, i: usize, t: f64) -> bool {
+        self.modes.get(i).is_some_and(|m| m.enabled && t >= m.t_on)
+    }
+
+    /// One sample at time `t`: returns the six speaker voltages.
+    pub fn step(&mut self, t: f64, p_mic: &[f64; 12]) -> [f64; 6] {
+        let mut v_act = [0.0; 6];
+        for (i, m) in self.modes.iter_mut().enumerate() {
+            let mut y = 0.0;
+            for k in 0..12 {
+                let p = if p_mic[k].is_finite() { p_mic[k] } else { 0.0 };
+                y += m.e_mic[k] * p;
+            }
+            let active = m.enabled && t >= m.t_on;
+            let f = &m.form;
+            let n = f.n;
+            // A deserialised controller may carry inconsistent vectors: skip it rather than
+            // index out of bounds; the scratch (not serialised) is sized once.
+            if f.ad.len() != n * n
+                || f.bu.len() != n
+                || f.by.len() != n
+                || f.cz.len() != n
+                || m.z.len() != n
+            {
+                continue;
+            }
+            if m.scratch.len() != n {
+                m.scratch.resize(n, 0.0);
+            }
+            let mut u = f.dy * y;
+            for j in 0..n {
+                u += f.cz[j] * m.z[j];
+            }
+            let ua = if active && u.is_finite() { u } else { 0.0 };
+            for r in 0..n {
+                let row = &f.ad[r * n..(r + 1) * n];
+                let mut acc = f.bu[r] * ua + f.by[r] * y;
+                for j in 0..n {
+                    acc += row[j] * m.z[j];
+                }
+                m.scratch[r] = acc;
+            }
+            if m.scratch.iter().all(|x| x.is_finite()) {
+                m.z.copy_from_slice(&m.scratch);
+            } else {
+                m.z.iter_mut().for_each(|x| *x = 0.0);
+            }
+            for j in 0..6 {
+                v_act[j] += m.e_act[j] * ua / self.scale;
+            }
+            if let Some(p) = self.last_p.get_mut(i) {
+                *p = y;
+            }
+            if let Some(v) = self.last_v.get_mut(i) {
+                *v = ua;
+            }
+        }
+        v_act
+    }
+
+    /// Resets every estimator state to zero.
+    pub fn reset(&mut self) {
+        for m in &mut self.modes {
+            m.z.iter_mut().for_each(|x| *x = 0.0);
+        }
+    }
+
+    pub fn state(&self) -> ControllerState {
+        ControllerState {
+            enabled: self.modes.iter().map(|m| m.enabled).collect(),
+            t_on: self.modes.iter().map(|m| m.t_on).collect(),
+            z: self.modes.iter().map(|m| m.z.clone()).collect(),
+        }
+    }
+
+    /// Restores a state saved by [`state`](Self::state); errors on a dimension mismatch.
+    pub fn restore(&mut self, s: &ControllerState) -> Result<(), String> {
+        let k = self.modes.len();
+        if s.enabled.len() != k || s.t_on.len() != k || s.z.len() != k {
+            return Err("controller state: wrong number of modes".into());
+        }
+        for (m, z) in self.modes.iter().zip(&s.z) {
+            if z.len() != m.z.len() {
+                return Err(format!(
+                    "controller state: mode {} has wrong order",
+                    m.label
+                ));
+            }
+        }
+        for (i, m) in self.modes.iter_mut().enumerate() {
+            m.enabled = s.enabled[i];
+            m.t_on = s.t_on[i];
+            m.z.copy_from_slice(&s.z[i]);
+        }
+        Ok(())
+    }
+
+    /// The state as bytes: per mode `enabled` (1 byte), `t_on`, then `z` (f64 LE).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut out = Vec::new();
+        for m in &self.modes {
+            out.push(m.enabled as u8);
+            out.extend_from_slice(&m.t_on.to_le_bytes());
+            for x in &m.z {
+                out.extend_from_slice(&x.to_le_bytes());
+            }
+        }
+        out
+    }
+
+    /// Restores from [`to_bytes`](Self::to_bytes); errors (no change) on a length mismatch.
+    pub fn from_bytes(&mut self, bytes: &[u8]) -> Result<(), String> {
+        let need: usize = self.modes.iter().map(|m| 1 + 8 * (1 + m.z.len())).sum();
+        if bytes.len() != need {
+            return Err(format!(
+                "controller state: {} bytes, expected {need}",
+                bytes.len()
+            ));
+        }
+        let f64_at = |o: usize| {
+            let mut b = [0u8; 8];
+            b.copy_from_slice(&bytes[o..o + 8]);
+            f64::from_le_bytes(b)
+        };
+        let mut o = 0;
+        for m in &mut self.modes {
+            m.enabled = bytes[o] != 0;
+            m.t_on = f64_at(o + 1);
+            o += 9;
+            for j in 0..m.z.len() {
+                m.z[j] = f64_at(o);
+                o += 8;
+            }
+        }
+        Ok(())
+    }
+}

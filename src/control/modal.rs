@@ -8,12 +8,16 @@
 //! state left that is neither seen nor driven is the structural zero (uniform slug flow of
 //! the block's tube, spec section 4), removed exactly here: 82 and 60 states.
 //!
-//! The paper reports 81 and 59, one state fewer. MATLAB's `minreal` on the 976-state
-//! projection uses a rank tolerance, and the weakest remaining mode of the 82-state model
-//! (smallest Hankel singular value, see [`weakest_mode`]) sits many orders of magnitude
-//! below the others: a tolerance-based reduction of a badly conditioned 976-state
-//! projection plausibly drops it as well. The extra state changes the frequency response by
-//! far less than the plotting resolution of the paper's Fig. 9.
+//! The paper reports 81 and 59, one state fewer. Here the staircase `minreal` on the
+//! block finds 82 / 60 for every tolerance from 1e-10 to 1e-5 (it collapses at 1e-4), so
+//! no single mode is uncontrollable or unobservable. The weakest ones sit at the
+//! `sqrt(eps)` = 1.5e-8 level MATLAB's `minreal` uses: by the PBH test (smallest singular
+//! value of `[A - sI, B]` / `[A - sI; C]` relative to `||A||`), the m = 5 mode at 2241 Hz
+//! has controllability 1.7e-8 and the real speaker Pade pole at -12156 1/s observability
+//! 2.7e-8 (m = 6: the same pole, 2.7e-8); the smallest Hankel singular value of the stable
+//! part is below `1e-15 sigma_1`. A tolerance-based reduction of the much larger, badly
+//! conditioned 976-state projection plausibly drops one of these, which changes the
+//! frequency response far below the resolution of the paper's Fig. 9.
 
 use crate::lti::eig::eigen;
 use crate::lti::minreal::minreal;

@@ -96,6 +96,17 @@ enum Command {
         #[arg(long, value_name = "FILE.png")]
         plot: Option<PathBuf>,
     },
+    /// Modal LQG design (paper Sect. 4): three sampled controllers, written as JSON.
+    Design {
+        #[command(flatten)]
+        model: ModelOpts,
+        #[arg(long, value_name = "FILE.json", default_value = "design.json")]
+        out: PathBuf,
+        /// Directory for fig9.png (full vs reduced modal models) and fig10.png (plant,
+        /// controller, closed loop).
+        #[arg(long, value_name = "DIR")]
+        plot: Option<PathBuf>,
+    },
 }
 
 fn main() {
@@ -141,6 +152,7 @@ fn run(cli: Cli) -> Result<()> {
             json,
             plot,
         ),
+        Some(Command::Design { model, out, plot }) => design_cmd(&model, out, plot),
     }
 }
 
@@ -314,6 +326,148 @@ fn freqresp(
         ));
         write_png(&path, 900, 350, &[m, ph]).map_err(anyhow::Error::msg)?;
         eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+fn design_cmd(model: &ModelOpts, out: PathBuf, plot: Option<PathBuf>) -> Result<()> {
+    use num_complex::Complex64;
+    use rijke::control::closed_loop::{
+        continuous, discrete, sampled_plant, speaker_to_mics, summarise,
+    };
+    use rijke::control::modal::minimal_model;
+    use rijke::lti::eig::eigenvalues;
+    use rijke::lti::freq::eval;
+    let p = model.params()?;
+    let d = rijke::control::design(&p).map_err(anyhow::Error::msg)?;
+    std::fs::write(&out, serde_json::to_string_pretty(&d)?)
+        .with_context(|| format!("cannot write --out {}", out.display()))?;
+    println!(
+        "design written to {} (method {:?}, {} Hz, plant hash {})",
+        out.display(),
+        d.method,
+        d.sample_rate_hz,
+        d.plant_hash
+    );
+    for m in &d.modes {
+        let o = &m.orders;
+        println!(
+            "{}: projection {} -> symmetry block {} -> minimal {} (staircase minreal {}) -> reduced {} ({} unstable)",
+            m.label, o.projection, o.symmetry_block, o.minimal, o.staircase_minreal, o.reduced, o.n_unstable
+        );
+        let hsv: Vec<String> = m
+            .continuous
+            .hankel_sv
+            .iter()
+            .take(15)
+            .map(|x| format!("{x:.4}"))
+            .collect();
+        println!("  Hankel SVs (stable part): {}", hsv.join(" "));
+        println!("  residuals {:?}", m.continuous.residuals);
+    }
+    let net = network::build(&p, d.actuation_scale).map_err(anyhow::Error::msg)?;
+    let plant = speaker_to_mics(&net).map_err(anyhow::Error::msg)?;
+    let ctrls: Vec<_> = d
+        .modes
+        .iter()
+        .map(|m| (m.pattern, m.continuous.controller()))
+        .collect();
+    let refs: Vec<_> = ctrls.iter().map(|(a, c)| (*a, c)).collect();
+    let ev =
+        eigenvalues(&continuous(&plant, &refs, d.actuation_scale)).map_err(anyhow::Error::msg)?;
+    let fmt = |s: &rijke::control::closed_loop::Summary| {
+        let l: Vec<String> = s
+            .least_damped
+            .iter()
+            .take(4)
+            .map(|z| format!("{:.2}{:+.1}i", z.re, z.im))
+            .collect();
+        format!(
+            "{} eigenvalues, {} structural zeros, max growth {:.3} 1/s; least damped {}",
+            s.n,
+            s.structural_zeros,
+            s.max_growth_rate,
+            l.join(", ")
+        )
+    };
+    println!("complete loop, continuous: {}", fmt(&summarise(&ev, None)));
+    let h = 1.0 / d.sample_rate_hz;
+    let pd = sampled_plant(&net, h).map_err(anyhow::Error::msg)?;
+    let c: Vec<_> = d
+        .modes
+        .iter()
+        .map(|m| (m.pattern, &m.controller, true))
+        .collect();
+    let evd = eigenvalues(&discrete(&pd, &c, d.actuation_scale)).map_err(anyhow::Error::msg)?;
+    println!(
+        "complete loop, sampled:    {}",
+        fmt(&summarise(&evd, Some(h)))
+    );
+    if let Some(dir) = plot {
+        std::fs::create_dir_all(&dir)
+            .with_context(|| format!("cannot create --plot {}", dir.display()))?;
+        let f = linspace(100.0, 1000.0, 901);
+        let s = |f: f64| Complex64::new(0.0, 2.0 * std::f64::consts::PI * f);
+        let mut fig9 = Vec::new();
+        let mut fig10 = Vec::new();
+        for m in [&d.modes[0], &d.modes[2]] {
+            let full = minimal_model(&p, m.pattern, 1.0)
+                .map_err(anyhow::Error::msg)?
+                .sys;
+            let red = &m.continuous.reduced;
+            let ctl = m.continuous.controller();
+            let g: Vec<Complex64> = f.iter().map(|&x| eval(&full, s(x))[(0, 0)]).collect();
+            let gr: Vec<Complex64> = f.iter().map(|&x| eval(red, s(x))[(0, 0)]).collect();
+            let gc: Vec<Complex64> = f.iter().map(|&x| eval(&ctl, s(x))[(0, 0)]).collect();
+            // u = C y with positive feedback convention of lqg_controller (u = -K x_hat):
+            // loop L = -C P, complementary sensitivity L / (1 + L).
+            let t: Vec<Complex64> = gr
+                .iter()
+                .zip(&gc)
+                .map(|(p, c)| {
+                    let l = -c * p;
+                    l / (1.0 + l)
+                })
+                .collect();
+            let pts = |v: &[f64]| f.iter().copied().zip(v.iter().copied()).collect::<Vec<_>>();
+            let (m1, p1) = bode(&g);
+            let (m2, p2) = bode(&gr);
+            let (m3, p3) = bode(&gc);
+            let (m4, p4) = bode(&t);
+            let name = if m.pattern.m == 5 {
+                "cos/sin m=5"
+            } else {
+                "cos m=6"
+            };
+            fig9.push(
+                Panel::new(&format!("{name}: magnitude"), "f (Hz)", "dB")
+                    .with(Series::line(
+                        format!("minimal ({})", full.order()),
+                        pts(&m1),
+                    ))
+                    .with(Series::line("reduced (12)", pts(&m2))),
+            );
+            fig9.push(
+                Panel::new(&format!("{name}: phase"), "f (Hz)", "deg")
+                    .with(Series::line("minimal", pts(&p1)))
+                    .with(Series::line("reduced", pts(&p2))),
+            );
+            fig10.push(
+                Panel::new(&format!("{name}: magnitude"), "f (Hz)", "dB")
+                    .with(Series::line("plant (reduced)", pts(&m2)))
+                    .with(Series::line("controller", pts(&m3)))
+                    .with(Series::line("closed loop (Eq. 18)", pts(&m4))),
+            );
+            fig10.push(
+                Panel::new(&format!("{name}: phase"), "f (Hz)", "deg")
+                    .with(Series::line("plant", pts(&p2)))
+                    .with(Series::line("controller", pts(&p3)))
+                    .with(Series::line("closed loop", pts(&p4))),
+            );
+        }
+        write_png(&dir.join("fig9.png"), 900, 300, &fig9).map_err(anyhow::Error::msg)?;
+        write_png(&dir.join("fig10.png"), 900, 300, &fig10).map_err(anyhow::Error::msg)?;
+        println!("plots written to {}", dir.display());
     }
     Ok(())
 }

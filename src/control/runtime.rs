@@ -117,9 +117,8 @@ impl ModalController {
         let mut v_act = [0.0; 6];
         for (i, m) in self.modes.iter_mut().enumerate() {
             let mut y = 0.0;
-            for k in 0..12 {
-                let p = if p_mic[k].is_finite() { p_mic[k] } else { 0.0 };
-                y += m.e_mic[k] * p;
+            for (e, &p) in m.e_mic.iter().zip(p_mic) {
+                y += e * if p.is_finite() { p } else { 0.0 };
             }
             let active = m.enabled && t >= m.t_on;
             let f = &m.form;
@@ -145,8 +144,8 @@ impl ModalController {
             for r in 0..n {
                 let row = &f.ad[r * n..(r + 1) * n];
                 let mut acc = f.bu[r] * ua + f.by[r] * y;
-                for j in 0..n {
-                    acc += row[j] * m.z[j];
+                for (a, z) in row.iter().zip(&m.z) {
+                    acc += a * z;
                 }
                 m.scratch[r] = acc;
             }
@@ -155,8 +154,8 @@ impl ModalController {
             } else {
                 m.z.iter_mut().for_each(|x| *x = 0.0);
             }
-            for j in 0..6 {
-                v_act[j] += m.e_act[j] * ua / self.scale;
+            for (v, e) in v_act.iter_mut().zip(&m.e_act) {
+                *v += e * ua / self.scale;
             }
             if let Some(p) = self.last_p.get_mut(i) {
                 *p = y;

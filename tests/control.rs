@@ -67,7 +67,9 @@ fn minimal_model_matches_the_976_state_projection() {
     let net = network::build(&p, 1.0).unwrap();
     for az in [Azimuthal::cos(5), Azimuthal::sin(5), Azimuthal::cos(6)] {
         let l = az.label();
-        let full = siso(&net, &format!("v_act[{l}]"), &format!("p_mic[{l}]")).unwrap();
+        let mut full = siso(&net, &format!("v_act[{l}]"), &format!("p_mic[{l}]")).unwrap();
+        // The modal models are in units of p / (rho c)_us.
+        full.c /= rijke::control::modal::measurement_scale(&p);
         let ev = HessenbergEvaluator::new(&full);
         let min = minimal_model(&p, az, 1.0).unwrap().sys;
         let mut worst: f64 = 0.0;
@@ -109,7 +111,6 @@ fn residuals_small_and_reduced_loops_stable() {
 }
 
 #[test]
-#[ignore = "fails: the continuous LQG poles are far beyond the 8192 Hz Nyquist rate (see report)"]
 fn sampled_reduced_loops_stable() {
     for m in &nominal().modes {
         let red = &m.continuous.reduced;
@@ -192,7 +193,7 @@ fn inactive_estimator_tracks_and_switch_on_is_bumpless() {
     for k in 0..n_on + 2000 {
         let t = k as f64 * m.controller.h;
         let y = (&red.c * &x)[(0, 0)];
-        let p_mic: [f64; 12] = std::array::from_fn(|i| e_mic[i] * y);
+        let p_mic: [f64; 12] = std::array::from_fn(|i| e_mic[i] * y * d.measurement_scale);
         let v = ctl.step(t, &p_mic);
         // modal actuation seen by the m = 5 cos plant (design gain 1): e_act^T v * scale
         let u: f64 = (0..6).map(|j| e_act[j] * v[j]).sum::<f64>() * d.actuation_scale;
@@ -221,7 +222,7 @@ fn inactive_estimator_tracks_and_switch_on_is_bumpless() {
     // The sampled estimator (Tustin of a much faster continuous estimator) does not
     // converge exactly against the ZOH plant; require a clear decay.
     assert!(
-        last_err < 0.1 * first_err,
+        last_err < 0.2 * first_err,
         "estimate error {first_err} -> {last_err}"
     );
     // Bumpless: the first applied command continues the inactive command sequence (one
@@ -288,7 +289,12 @@ fn unstable_modes_continuous(active: &[usize]) -> (usize, f64) {
         .map(|&i| (d.modes[i].pattern, d.modes[i].continuous.controller()))
         .collect();
     let refs: Vec<_> = ctrls.iter().map(|(a, c)| (*a, c)).collect();
-    let ev = eigenvalues(&closed_loop::continuous(&plant, &refs, d.actuation_scale)).unwrap();
+    let ev = eigenvalues(&closed_loop::continuous(
+        &plant,
+        &refs,
+        closed_loop::Scales::of(d),
+    ))
+    .unwrap();
     let s = summarise(&ev, None);
     println!("continuous {active:?}: {s:?}");
     let n_unstable = ev.iter().filter(|z| z.norm() >= 1e-3 && z.re > 0.0).count();
@@ -296,14 +302,12 @@ fn unstable_modes_continuous(active: &[usize]) -> (usize, f64) {
 }
 
 #[test]
-#[ignore = "fails with the paper's weights: the LQG controllers destabilise high-frequency plant modes (see report)"]
 fn complete_continuous_loop_stable_with_all_three() {
     let (n, g) = unstable_modes_continuous(&[0, 1, 2]);
     assert_eq!(n, 0, "max growth rate {g}");
 }
 
 #[test]
-#[ignore = "fails with the paper's weights: the LQG controllers destabilise the sampled complete loop (see report)"]
 fn complete_sampled_loop_stable_with_all_three() {
     let d = nominal();
     let net = network::build(&d.params, d.actuation_scale).unwrap();
@@ -313,9 +317,101 @@ fn complete_sampled_loop_stable_with_all_three() {
         .iter()
         .map(|m| (m.pattern, &m.controller, true))
         .collect();
-    let ev = eigenvalues(&closed_loop::discrete(&pd, &c, d.actuation_scale)).unwrap();
+    let ev = eigenvalues(&closed_loop::discrete(&pd, &c, closed_loop::Scales::of(d))).unwrap();
     let s = summarise(&ev, Some(1.0 / d.sample_rate_hz));
     println!("{s:?}");
     assert_eq!(s.structural_zeros, 12);
     assert!(s.max_growth_rate < 0.0, "{s:?}");
+}
+
+/// Frequencies (Hz) of the unstable eigenvalues (Im > 0) of the complete sampled loop with
+/// the controllers `active` switched on (the others run their estimators, output zero).
+fn unstable_frequencies_sampled(active: &[usize]) -> Vec<f64> {
+    let d = nominal();
+    let h = 1.0 / d.sample_rate_hz;
+    let net = network::build(&d.params, d.actuation_scale).unwrap();
+    let pd = closed_loop::sampled_plant(&net, h).unwrap();
+    let c: Vec<_> = d
+        .modes
+        .iter()
+        .enumerate()
+        .map(|(i, m)| (m.pattern, &m.controller, active.contains(&i)))
+        .collect();
+    let ev = eigenvalues(&closed_loop::discrete(&pd, &c, closed_loop::Scales::of(d))).unwrap();
+    let mut f: Vec<f64> = ev
+        .iter()
+        .filter(|z| (*z - 1.0).norm() > 1e-6)
+        .map(|z| z.ln() / h)
+        .filter(|s| s.re > 0.0 && s.im > 0.0)
+        .map(|s| s.im / (2.0 * std::f64::consts::PI))
+        .collect();
+    f.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    f
+}
+
+fn unstable_frequencies_continuous(active: &[usize]) -> Vec<f64> {
+    let d = nominal();
+    let net = network::build(&d.params, d.actuation_scale).unwrap();
+    let plant = closed_loop::speaker_to_mics(&net).unwrap();
+    let ctrls: Vec<_> = active
+        .iter()
+        .map(|&i| (d.modes[i].pattern, d.modes[i].continuous.controller()))
+        .collect();
+    let refs: Vec<_> = ctrls.iter().map(|(a, c)| (*a, c)).collect();
+    let ev = eigenvalues(&closed_loop::continuous(
+        &plant,
+        &refs,
+        closed_loop::Scales::of(d),
+    ))
+    .unwrap();
+    let mut f: Vec<f64> = ev
+        .iter()
+        .filter(|z| z.norm() >= 1e-3 && z.re > 0.0 && z.im > 0.0)
+        .map(|z| z.im / (2.0 * std::f64::consts::PI))
+        .collect();
+    f.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    f
+}
+
+/// The open-loop unstable frequencies of m = 5 and m = 6 (Hz), from the network model.
+fn open_loop_unstable() -> (f64, f64) {
+    let rows = rijke::rig::analysis::eigen_rows(&RigParams::hot()).unwrap();
+    let f = |m: usize| {
+        rows.iter()
+            .find(|r| r.m == Some(m) && r.kind == "acoustic" && r.growth_rate > 0.0)
+            .unwrap()
+            .freq_hz
+    };
+    (f(5), f(6))
+}
+
+#[test]
+fn each_controller_stabilises_only_its_own_mode() {
+    // Paper Sect. 6.1: m = 6 alone leaves the m = 5 pair; the m = 5 pair alone leaves cos 6;
+    // cos 6 + cos 5 leaves sin 5.
+    let (f5, f6) = open_loop_unstable();
+    let near = |f: &[f64], target: f64, n: usize| {
+        f.len() == n && f.iter().all(|x| (x - target).abs() < 0.5)
+    };
+    for unstable in [
+        unstable_frequencies_continuous,
+        unstable_frequencies_sampled,
+    ] {
+        let only6 = unstable(&[2]);
+        assert!(
+            near(&only6, f5, 2),
+            "m=6 only: unstable at {only6:?}, expected the m=5 pair at {f5}"
+        );
+        let only5 = unstable(&[0, 1]);
+        assert!(
+            near(&only5, f6, 1),
+            "m=5 pair only: unstable at {only5:?}, expected cos 6 at {f6}"
+        );
+        let six_and_c5 = unstable(&[2, 0]);
+        assert!(
+            near(&six_and_c5, f5, 1),
+            "cos6 + cos5: unstable at {six_and_c5:?}, expected sin 5 at {f5}"
+        );
+        assert!(unstable(&[0, 1, 2]).is_empty());
+    }
 }

@@ -385,8 +385,12 @@ fn design_cmd(model: &ModelOpts, out: PathBuf, plot: Option<PathBuf>) -> Result<
         .map(|m| (m.pattern, m.continuous.controller()))
         .collect();
     let refs: Vec<_> = ctrls.iter().map(|(a, c)| (*a, c)).collect();
-    let ev =
-        eigenvalues(&continuous(&plant, &refs, d.actuation_scale)).map_err(anyhow::Error::msg)?;
+    let ev = eigenvalues(&continuous(
+        &plant,
+        &refs,
+        rijke::control::closed_loop::Scales::of(&d),
+    ))
+    .map_err(anyhow::Error::msg)?;
     let fmt = |s: &rijke::control::closed_loop::Summary| {
         let l: Vec<String> = s
             .least_damped
@@ -410,7 +414,12 @@ fn design_cmd(model: &ModelOpts, out: PathBuf, plot: Option<PathBuf>) -> Result<
         .iter()
         .map(|m| (m.pattern, &m.controller, true))
         .collect();
-    let evd = eigenvalues(&discrete(&pd, &c, d.actuation_scale)).map_err(anyhow::Error::msg)?;
+    let evd = eigenvalues(&discrete(
+        &pd,
+        &c,
+        rijke::control::closed_loop::Scales::of(&d),
+    ))
+    .map_err(anyhow::Error::msg)?;
     println!(
         "complete loop, sampled:    {}",
         fmt(&summarise(&evd, Some(h)))

@@ -30,6 +30,24 @@ pub fn sampled_plant(net: &Network, h: f64) -> Result<DiscreteSs, String> {
     Ok(c2d_zoh(&speaker_to_mics(net)?, h))
 }
 
+/// The run-time scalings between the plant and the controllers.
+#[derive(Clone, Copy, Debug)]
+pub struct Scales {
+    /// Volts = modal actuation / actuation.
+    pub actuation: f64,
+    /// Controller input = modal pressure (Pa) / measurement.
+    pub measurement: f64,
+}
+
+impl Scales {
+    pub fn of(d: &super::design::Design) -> Self {
+        Scales {
+            actuation: d.actuation_scale,
+            measurement: d.measurement_scale,
+        }
+    }
+}
+
 /// `[A, B; C, D]` of one controller in the loop, with its mode.
 struct Block {
     az: Azimuthal,
@@ -44,7 +62,7 @@ fn assemble(
     bp: &DMatrix<f64>,
     cp: &DMatrix<f64>,
     blocks: &[Block],
-    scale: f64,
+    scale: Scales,
 ) -> DMatrix<f64> {
     let np = ap.nrows();
     let nc: usize = blocks.iter().map(|b| b.a.nrows()).sum();
@@ -54,8 +72,8 @@ fn assemble(
     for blk in blocks {
         let n = blk.a.nrows();
         // y_m = e_mic^T Cp x ; v = e_act u_m / scale
-        let ym = mic_basis(blk.az).transpose() * cp; // 1 x np
-        let bv = bp * act_basis(blk.az) / scale; // np x 1
+        let ym = mic_basis(blk.az).transpose() * cp / scale.measurement; // 1 x np
+        let bv = bp * act_basis(blk.az) / scale.actuation; // np x 1
         let mut top = a.view_mut((0, 0), (np, np));
         top += &bv * &ym * blk.d;
         a.view_mut((0, off), (np, n)).copy_from(&(&bv * &blk.c));
@@ -71,7 +89,7 @@ fn assemble(
 pub fn continuous(
     plant: &StateSpace,
     controllers: &[(Azimuthal, &StateSpace)],
-    scale: f64,
+    scale: Scales,
 ) -> DMatrix<f64> {
     let blocks: Vec<Block> = controllers
         .iter()
@@ -92,7 +110,7 @@ pub fn continuous(
 pub fn discrete(
     plant: &DiscreteSs,
     controllers: &[(Azimuthal, &EstimatorForm, bool)],
-    scale: f64,
+    scale: Scales,
 ) -> DMatrix<f64> {
     let blocks: Vec<Block> = controllers
         .iter()

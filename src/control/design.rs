@@ -62,6 +62,9 @@ pub struct Design {
     pub sample_rate_hz: f64,
     /// Runtime divides the modal actuation by this (volts = e_act v_m / scale).
     pub actuation_scale: f64,
+    /// Runtime divides the modal pressure (Pa) by this before it enters a controller: the
+    /// controllers were designed for `p / (rho c)_us` (see `modal::symmetry_model`).
+    pub measurement_scale: f64,
     pub method: Method,
     /// The rig the design was made for.
     pub params: RigParams,
@@ -163,6 +166,7 @@ pub fn design_with(p: &RigParams, method: Method) -> Result<Design, String> {
     Ok(Design {
         sample_rate_hz: SAMPLE_RATE_HZ,
         actuation_scale: ACTUATION_SCALE,
+        measurement_scale: super::modal::measurement_scale(p),
         method,
         params: p.clone(),
         plant_hash: plant_hash(p)?,

@@ -28,8 +28,15 @@ use crate::rig::params::RigParams;
 use crate::rig::symmetry::{self, STRUCTURAL_ZERO_TOL};
 use nalgebra::{DMatrix, DVector};
 
-/// The SISO modal model `v_act[pattern] -> p_mic[pattern]` of the symmetry block of
-/// `pattern` with its own modal speaker (speaker gain `speaker_gain`).
+/// The SISO modal model `v_act[pattern] -> p_mic[pattern] / (rho c)_us` of the symmetry
+/// block of `pattern` with its own modal speaker (speaker gain `speaker_gain`).
+///
+/// The output is the modal pressure scaled with the characteristic impedance (units of
+/// velocity), as in the paper's Sect. 3 ("the pressure is scaled with rho c"): with K = 1 the
+/// input is a velocity too, so "all variables have a similar magnitude" and Q = R = 1,
+/// Qn = 10000, Rn = 1 give controllers whose poles stay below the 4096 Hz Nyquist frequency.
+/// In Pa the same weights give estimator poles near 1e6 rad/s that destabilise the
+/// unmodelled high-frequency dynamics of the full plant.
 pub fn symmetry_model(
     p: &RigParams,
     pattern: Azimuthal,
@@ -37,8 +44,19 @@ pub fn symmetry_model(
 ) -> Result<StateSpace, String> {
     let blk = symmetry::block(p, pattern, Some(pattern), speaker_gain)?;
     let l = pattern.label();
-    blk.ss
-        .select(&[&network::v_act(&l)], &[&network::p_mic(&l)])
+    let mut sys = blk
+        .ss
+        .select(&[&network::v_act(&l)], &[&network::p_mic(&l)])?;
+    let scale = measurement_scale(p);
+    sys.c /= scale;
+    sys.d /= scale;
+    Ok(sys)
+}
+
+/// Pa per unit of the controllers' measurement: the upstream characteristic impedance
+/// `(rho c)_us` (the microphones sit in the cold gas).
+pub fn measurement_scale(p: &RigParams) -> f64 {
+    p.gas.impedance(p.tubes[0].t_us)
 }
 
 /// A modal model with its structural zeros removed.

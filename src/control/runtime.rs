@@ -49,6 +49,8 @@ pub struct ModalController {
     pub modes: Vec<ModeRuntime>,
     /// Volts = modal actuation / scale.
     pub scale: f64,
+    /// Controller input = modal pressure (Pa) / measurement_scale.
+    pub measurement_scale: f64,
     pub h: f64,
     /// Last modal pressures and modal commands (applied ones; 0 when inactive).
     pub last_p: Vec<f64>,
@@ -89,10 +91,14 @@ impl ModalController {
         if !(design.actuation_scale.is_finite() && design.actuation_scale != 0.0) {
             return Err("actuation scale must be finite and nonzero".into());
         }
+        if !(design.measurement_scale.is_finite() && design.measurement_scale > 0.0) {
+            return Err("measurement scale must be finite and positive".into());
+        }
         let k = modes.len();
         Ok(ModalController {
             modes,
             scale: design.actuation_scale,
+            measurement_scale: design.measurement_scale,
             h: 1.0 / design.sample_rate_hz,
             last_p: vec![0.0; k],
             last_v: vec![0.0; k],
@@ -120,6 +126,8 @@ impl ModalController {
             for (e, &p) in m.e_mic.iter().zip(p_mic) {
                 y += e * if p.is_finite() { p } else { 0.0 };
             }
+            let y_pa = y;
+            let y = y / self.measurement_scale;
             let active = m.enabled && t >= m.t_on;
             let f = &m.form;
             let n = f.n;
@@ -158,7 +166,7 @@ impl ModalController {
                 *v += e * ua / self.scale;
             }
             if let Some(p) = self.last_p.get_mut(i) {
-                *p = y;
+                *p = y_pa;
             }
             if let Some(v) = self.last_v.get_mut(i) {
                 *v = ua;

@@ -10,7 +10,9 @@ use std::process::Command;
 pub const FMU_PROFILE: &str = "fmu";
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 fn start_text(s: &Option<Start>) -> String {
@@ -75,7 +77,13 @@ pub fn build_binaries(packages: &[&str]) -> Result<PathBuf, String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let manifest = concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml");
     let mut cmd = Command::new(cargo);
-    cmd.args(["build", "--profile", FMU_PROFILE, "--manifest-path", manifest]);
+    cmd.args([
+        "build",
+        "--profile",
+        FMU_PROFILE,
+        "--manifest-path",
+        manifest,
+    ]);
     for p in packages {
         cmd.args(["-p", p]);
     }
@@ -105,9 +113,13 @@ pub fn write<M: CoSimModel>(
     let id = M::INFO.model_identifier;
     let so = bin_dir.join(format!("lib{id}.so"));
     if !so.exists() {
-        return Err(format!("{} not found: build the FMU binaries first", so.display()));
+        return Err(format!(
+            "{} not found: build the FMU binaries first",
+            so.display()
+        ));
     }
-    std::fs::create_dir_all(out_dir).map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
+    std::fs::create_dir_all(out_dir)
+        .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
     let out = out_dir.join(format!("{id}.fmu"));
     let xml = rijke_fmi2::model_description_xml::<M>();
     rijke_fmi2::package::write_fmu(&out, id, &xml, &so, resources, documentation)

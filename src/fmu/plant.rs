@@ -135,7 +135,8 @@ impl AnnularRijke {
 impl CoSimModel for AnnularRijke {
     type Vars = PlantVars;
     const INFO: ModelInfo = ModelInfo {
-        description: "Annular Rijke tube (Gelbert et al. 2012): 976-state acoustic network of 12 heated \
+        description:
+            "Annular Rijke tube (Gelbert et al. 2012): 976-state acoustic network of 12 heated \
                       tubes and an annulus, with heat-release saturation and noise",
         author: "rijke project",
         version: env!("CARGO_PKG_VERSION"),
@@ -183,7 +184,12 @@ impl CoSimModel for AnnularRijke {
         config(v).validate()
     }
 
-    fn initialize(&mut self, v: &mut PlantVars, start_time: f64, ctx: &Context) -> Result<(), String> {
+    fn initialize(
+        &mut self,
+        v: &mut PlantVars,
+        start_time: f64,
+        ctx: &Context,
+    ) -> Result<(), String> {
         let t0 = std::time::Instant::now();
         let plant = Plant::new(config(v))?;
         if start_time != 0.0 {
@@ -205,7 +211,13 @@ impl CoSimModel for AnnularRijke {
         Ok(())
     }
 
-    fn do_step(&mut self, v: &mut PlantVars, _t: f64, h: f64, _ctx: &Context) -> Result<StepResult, String> {
+    fn do_step(
+        &mut self,
+        v: &mut PlantVars,
+        _t: f64,
+        h: f64,
+        _ctx: &Context,
+    ) -> Result<StepResult, String> {
         let plant = self.plant.as_mut().ok_or("the plant is not initialized")?;
         let before = plant.state();
         if let Err(e) = plant.step(&v.v_act, h) {

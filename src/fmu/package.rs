@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// Cargo profile the FMU binaries are built with (release, stripped).
-pub const FMU_PROFILE: &str = "fmu";
+pub const FMU_PROFILE: &str = "fmu-release";
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")

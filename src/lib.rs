@@ -2,6 +2,7 @@
 //! the modal LQG controller design, and FMI 2.0 Co-Simulation export.
 
 pub mod control;
+pub mod experiment;
 pub mod fmi2;
 pub mod fmu;
 pub mod lti;

@@ -15,8 +15,8 @@ impl Trace {
     pub fn push(&mut self, t: f64, p3: f64, modal: [f64; 3]) {
         self.t.push(t);
         self.p3.push(p3);
-        for i in 0..3 {
-            self.modal[i].push(modal[i]);
+        for (series, v) in self.modal.iter_mut().zip(modal) {
+            series.push(v);
         }
     }
 

@@ -5,6 +5,8 @@ pub mod control;
 pub mod fmi2;
 pub mod fmu;
 pub mod lti;
+#[cfg(feature = "master")]
+pub mod master;
 pub mod plant;
 pub mod plot;
 pub mod rig;

@@ -1,0 +1,88 @@
+//! The master's error type: every failure names what failed (file, FMU instance, FMI
+//! function, simulation time, bad argument).
+
+use rijke_fmi2::types::fmi2Status;
+use std::fmt;
+use std::path::PathBuf;
+
+/// Result alias of the master.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// An error of the co-simulation master.
+#[derive(Debug)]
+pub enum Error {
+    /// Reading or writing a file failed.
+    Io {
+        /// What was being done, e.g. `cannot open FMU /tmp/a.fmu`.
+        context: String,
+        source: std::io::Error,
+    },
+    /// The file is not a usable FMU archive (bad zip, missing modelDescription.xml or binary).
+    Archive { path: PathBuf, message: String },
+    /// modelDescription.xml is malformed or not an FMI 2.0 Co-Simulation description.
+    Description { message: String },
+    /// The shared library could not be loaded or lacks an FMI function.
+    Library { path: PathBuf, message: String },
+    /// An FMI function returned a status other than fmi2OK / fmi2Warning.
+    Fmi {
+        /// Instance name (model identifier or file stem).
+        instance: String,
+        /// FMI function, e.g. `fmi2DoStep`.
+        function: &'static str,
+        /// Simulation time of the call.
+        time: f64,
+        /// Returned status (`None`: the function returned NULL or an unknown status value).
+        status: Option<fmi2Status>,
+        /// Messages the FMU logged during the call.
+        messages: Vec<String>,
+    },
+    /// A bad argument or configuration (unknown variable, bad connection, bad step size...).
+    Config(String),
+}
+
+impl Error {
+    pub(crate) fn io(context: impl Into<String>, source: std::io::Error) -> Error {
+        Error::Io {
+            context: context.into(),
+            source,
+        }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::Io { context, source } => write!(f, "{context}: {source}"),
+            Error::Archive { path, message } => write!(f, "{}: {message}", path.display()),
+            Error::Description { message } => write!(f, "modelDescription.xml: {message}"),
+            Error::Library { path, message } => write!(f, "{}: {message}", path.display()),
+            Error::Fmi {
+                instance,
+                function,
+                time,
+                status,
+                messages,
+            } => {
+                write!(f, "{instance}: {function} failed at t = {time}: ")?;
+                if messages.is_empty() {
+                    match status {
+                        Some(s) => write!(f, "returned {} (the FMU logged no message)", s.name()),
+                        None => write!(f, "failed (the FMU logged no message)"),
+                    }
+                } else {
+                    write!(f, "{}", messages.join("; "))
+                }
+            }
+            Error::Config(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for Error {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Error::Io { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}

@@ -1,0 +1,114 @@
+//! Results: a CSV writer (`time` column plus the recorded variables) and an in-memory table.
+
+use std::io::{self, Write};
+
+/// Quote a CSV field when needed (RFC 4180).
+fn field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// Streaming CSV writer: header `time,<names...>`, then one row per communication point.
+/// Numbers are written in Rust's shortest round-trip form (reading them back is exact).
+pub struct CsvWriter<W: Write> {
+    w: io::BufWriter<W>,
+    columns: usize,
+}
+
+impl<W: Write> CsvWriter<W> {
+    /// Write the header.
+    pub fn new(w: W, names: &[String]) -> io::Result<CsvWriter<W>> {
+        let mut w = io::BufWriter::new(w);
+        w.write_all(b"time")?;
+        for n in names {
+            write!(w, ",{}", field(n))?;
+        }
+        w.write_all(b"\n")?;
+        Ok(CsvWriter {
+            w,
+            columns: names.len(),
+        })
+    }
+
+    /// Write one row.
+    pub fn write_row(&mut self, time: f64, values: &[f64]) -> io::Result<()> {
+        if values.len() != self.columns {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidInput,
+                format!("{} values for {} columns", values.len(), self.columns),
+            ));
+        }
+        write!(self.w, "{time}")?;
+        for v in values {
+            write!(self.w, ",{v}")?;
+        }
+        self.w.write_all(b"\n")
+    }
+
+    /// Flush.
+    pub fn finish(mut self) -> io::Result<()> {
+        self.w.flush()
+    }
+}
+
+/// Results kept in memory.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Results {
+    /// Column labels (without `time`).
+    pub names: Vec<String>,
+    pub time: Vec<f64>,
+    /// `rows[k][j]`: variable `j` at `time[k]`.
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Results {
+    pub fn new(names: Vec<String>) -> Results {
+        Results {
+            names,
+            ..Results::default()
+        }
+    }
+
+    pub fn push(&mut self, time: f64, values: &[f64]) {
+        self.time.push(time);
+        self.rows.push(values.to_vec());
+    }
+
+    /// The time series of the column `name`.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let j = self.names.iter().position(|n| n == name)?;
+        Some(self.rows.iter().map(|r| r[j]).collect())
+    }
+
+    /// Write as CSV.
+    pub fn write_csv(&self, w: impl Write) -> io::Result<()> {
+        let mut csv = CsvWriter::new(w, &self.names)?;
+        for (t, r) in self.time.iter().zip(&self.rows) {
+            csv.write_row(*t, r)?;
+        }
+        csv.finish()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_layout() {
+        let mut r = Results::new(vec!["A.y".into(), "odd,name".into()]);
+        r.push(0.0, &[1.0, 2.5]);
+        r.push(0.1, &[0.1 + 0.2, -3.0]);
+        let mut out = Vec::new();
+        r.write_csv(&mut out).unwrap();
+        let s = String::from_utf8(out).unwrap();
+        assert_eq!(
+            s,
+            "time,A.y,\"odd,name\"\n0,1,2.5\n0.1,0.30000000000000004,-3\n"
+        );
+        assert_eq!(r.column("A.y").unwrap(), [1.0, 0.1 + 0.2]);
+    }
+}

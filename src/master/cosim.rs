@@ -360,6 +360,18 @@ pub struct Simulation {
     record: Batch,
 }
 
+impl fmt::Debug for Simulation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Simulation")
+            .field("instances", &self.instances)
+            .field("connections", &self.connections)
+            .field("recorded", &self.record_labels)
+            .field("steps", &self.steps)
+            .field("k", &self.k)
+            .finish()
+    }
+}
+
 impl Simulation {
     /// Open the FMU files, name the instances (see [`instance_names`]) and set up the
     /// simulation.

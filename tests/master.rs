@@ -468,3 +468,85 @@ fn csv_has_a_time_header_and_one_row_per_communication_point() {
         assert_eq!(v[4], 2.0 * v[1]);
     }
 }
+
+#[test]
+fn cli_runs_and_reports_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = toy_copy(dir.path(), "A");
+    let b = toy_copy(dir.path(), "B");
+    let out = dir.path().join("res.csv");
+    let run = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_rijke"))
+            .arg("cosim")
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let (a, b, o) = (
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        out.to_str().unwrap(),
+    );
+    let r = run(&[
+        a,
+        b,
+        "--connect",
+        "A.y->B.u",
+        "--start",
+        "A.u=1",
+        "--stop",
+        "0.1",
+        "--step",
+        "0.01",
+        "--out",
+        o,
+        "--record",
+        "A.y",
+        "--record",
+        "B.y",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "time,A.y,B.y");
+    assert_eq!(lines.len(), 12);
+    assert!(lines[11].starts_with("0.1,"), "{}", lines[11]);
+
+    let stderr = |args: &[&str]| {
+        let r = run(args);
+        assert!(!r.status.success());
+        String::from_utf8_lossy(&r.stderr).into_owned()
+    };
+    let e = stderr(&[
+        a,
+        b,
+        "--connect",
+        "A.q->B.u",
+        "--stop",
+        "1",
+        "--step",
+        "0.1",
+    ]);
+    assert!(e.contains("'A.q->B.u': A has no variable q"), "{e}");
+    let e = stderr(&[a, "--stop", "1", "--step", "-0.1"]);
+    assert!(e.contains("--step '-0.1'"), "{e}");
+    let e = stderr(&[a, "--stop", "x", "--step", "0.1"]);
+    assert!(e.contains("--stop 'x'"), "{e}");
+    let e = stderr(&[
+        a,
+        b,
+        "--connect",
+        "A.y_gain[2]->B.u",
+        "--start",
+        "A.u=1e12",
+        "--start",
+        "A.tau=0.1",
+        "--stop",
+        "1",
+        "--step",
+        "0.01",
+        "--out",
+        o,
+    ]);
+    assert!(e.contains("B: fmi2DoStep failed at t = 0.07: "), "{e}");
+}

@@ -659,7 +659,7 @@ fn cosim(args: CosimArgs) -> Result<()> {
     let mut progress = |p: Progress| {
         if let Some(pb) = &bar {
             pb.set_position(p.step as u64);
-            if p.step % 64 == 0 || p.step == p.steps {
+            if p.step.is_multiple_of(64) || p.step == p.steps {
                 pb.set_message(format!("{:.4}", p.time));
             }
         } else if plain {

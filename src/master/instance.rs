@@ -64,8 +64,12 @@ extern "C" {
 }
 
 /// Called by the C logger shim with the formatted message. Never unwinds.
+///
+/// # Safety
+/// `env` is NULL or the `LogEnv` of a live [`Instance`]; the strings are NULL or
+/// NUL-terminated and valid for the duration of the call.
 #[no_mangle]
-pub extern "C" fn rijke_master_log_message(
+pub unsafe extern "C" fn rijke_master_log_message(
     env: *mut c_void,
     instance_name: *const c_char,
     status_value: c_int,
@@ -762,21 +766,27 @@ mod tests {
             recent: Mutex::new(Vec::new()),
         });
         let msg = CString::new("hello").unwrap();
-        rijke_master_log_message(
-            &*env as *const LogEnv as *mut c_void,
-            std::ptr::null(),
-            99,
-            std::ptr::null(),
-            msg.as_ptr(),
-        );
+        // SAFETY: a live LogEnv, NULL or valid strings.
+        unsafe {
+            rijke_master_log_message(
+                &*env as *const LogEnv as *mut c_void,
+                std::ptr::null(),
+                99,
+                std::ptr::null(),
+                msg.as_ptr(),
+            )
+        };
         let recent = env.recent.lock().unwrap();
         assert_eq!(recent.as_slice(), [(None, "hello".to_string())]);
-        rijke_master_log_message(
-            std::ptr::null_mut(),
-            msg.as_ptr(),
-            0,
-            msg.as_ptr(),
-            msg.as_ptr(),
-        );
+        // SAFETY: a NULL environment is ignored.
+        unsafe {
+            rijke_master_log_message(
+                std::ptr::null_mut(),
+                msg.as_ptr(),
+                0,
+                msg.as_ptr(),
+                msg.as_ptr(),
+            )
+        };
     }
 }

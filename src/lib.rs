@@ -6,6 +6,8 @@ pub mod experiment;
 pub mod fmi2;
 pub mod fmu;
 pub mod lti;
+#[cfg(feature = "master")]
+pub mod master;
 pub mod plant;
 pub mod plot;
 pub mod rig;

@@ -52,6 +52,9 @@ impl ModelOpts {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The paper's closed-loop runs through the master and the FMUs: Fig. 13 (Sect. 6.1) and
+    /// the experiment of Figs. 14-15 (Sect. 6.2). What `cargo run --release` does.
+    Simulate(SimulateArgs),
     /// Build the FMU binaries (cargo, profile `fmu`) and write AnnularRijke.fmu and ModalLQG.fmu.
     Package {
         #[arg(long, default_value = "target/fmu")]
@@ -162,6 +165,177 @@ struct CosimArgs {
     log: bool,
 }
 
+#[derive(Args, Clone)]
+struct SimulateArgs {
+    /// Where fig13.csv/png, fig14.csv/png, fig15.png and summary.json go.
+    #[arg(long, default_value = "out")]
+    out_dir: PathBuf,
+    /// Where the FMUs are (packaged there first if missing or with --repackage).
+    #[arg(long, default_value = "target/fmu")]
+    fmu_dir: PathBuf,
+    #[arg(long)]
+    repackage: bool,
+    /// Noise seed of the plant.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Noise RMS at each grid's downstream velocity (m/s).
+    #[arg(long, default_value_t = 1e-5)]
+    noise_rms: f64,
+    /// Initial modal amplitudes cos 5, sin 5, cos 6 (Pa), comma separated.
+    #[arg(long, default_value = "50,50,100", value_delimiter = ',')]
+    a0: Vec<f64>,
+    /// Fig. 13 switch-on times of cos 5, sin 5, cos 6 (s); 'off' leaves one off.
+    #[arg(long, default_value = "9.0,11.0,4.0", value_delimiter = ',')]
+    t_on: Vec<String>,
+    /// Fig. 13 duration (s).
+    #[arg(long, default_value_t = 15.0)]
+    stop: f64,
+    /// Experiment (Figs. 14-15) switch-on times of cos 5, sin 5, cos 6 (s).
+    #[arg(long, default_value = "11.2,21.4,30.8", value_delimiter = ',')]
+    experiment_t_on: Vec<String>,
+    /// Experiment duration (s) after its 10 s warm-up.
+    #[arg(long, default_value_t = 35.0)]
+    experiment_stop: f64,
+    /// Only the Fig. 13 run.
+    #[arg(long)]
+    skip_experiment: bool,
+}
+
+fn switch_times(flag: &str, v: &[String]) -> Result<[Option<f64>; 3]> {
+    if v.len() != 3 {
+        bail!(
+            "{flag} needs three values (cos 5, sin 5, cos 6), got {}",
+            v.len()
+        );
+    }
+    let mut out = [None; 3];
+    for (o, text) in out.iter_mut().zip(v) {
+        if text.trim() == "off" {
+            continue;
+        }
+        let t: f64 = text
+            .trim()
+            .parse()
+            .map_err(|_| anyhow::anyhow!("{flag} value '{text}' is not a number or 'off'"))?;
+        if !t.is_finite() {
+            bail!("{flag} value '{text}' must be finite");
+        }
+        *o = Some(t);
+    }
+    Ok(out)
+}
+
+fn simulate(args: SimulateArgs) -> Result<()> {
+    use rijke::experiment::report::{
+        summarise, write_csv, write_spectrum_figure, write_time_figure,
+    };
+    use rijke::experiment::scenario::Scenario;
+    use rijke::experiment::through_master;
+
+    if !(args.noise_rms.is_finite() && args.noise_rms >= 0.0) {
+        bail!("--noise-rms {} must be finite and >= 0", args.noise_rms);
+    }
+    if args.a0.len() != 3 || args.a0.iter().any(|a| !a.is_finite()) {
+        bail!(
+            "--a0 needs three finite amplitudes (cos 5, sin 5, cos 6), got {:?}",
+            args.a0
+        );
+    }
+    if !(args.stop.is_finite() && args.stop > 0.0) {
+        bail!("--stop {} must be finite and > 0", args.stop);
+    }
+    if !(args.experiment_stop.is_finite() && args.experiment_stop > 0.0) {
+        bail!(
+            "--experiment-stop {} must be finite and > 0",
+            args.experiment_stop
+        );
+    }
+    let plant_fmu = args.fmu_dir.join("AnnularRijke.fmu");
+    let ctrl_fmu = args.fmu_dir.join("ModalLQG.fmu");
+    if args.repackage || !plant_fmu.exists() || !ctrl_fmu.exists() {
+        eprintln!("packaging the FMUs into {} ...", args.fmu_dir.display());
+        rijke::fmu::package_all(&args.fmu_dir).map_err(anyhow::Error::msg)?;
+    }
+    std::fs::create_dir_all(&args.out_dir)
+        .with_context(|| format!("cannot create --out-dir {}", args.out_dir.display()))?;
+    let configure = |mut sc: Scenario, t_on: [Option<f64>; 3], stop: f64| {
+        sc.plant.noise_seed = args.seed;
+        sc.plant.noise_rms = args.noise_rms;
+        sc.plant.a0 = [args.a0[0], args.a0[1], args.a0[2]];
+        sc.t_on = t_on;
+        sc.stop = stop;
+        sc
+    };
+    let mut runs = vec![(
+        configure(
+            Scenario::simulation(),
+            switch_times("--t-on", &args.t_on)?,
+            args.stop,
+        ),
+        false,
+    )];
+    if !args.skip_experiment {
+        runs.push((
+            configure(
+                Scenario::experiment(),
+                switch_times("--experiment-t-on", &args.experiment_t_on)?,
+                args.experiment_stop,
+            ),
+            true,
+        ));
+    }
+    let mut summaries = Vec::new();
+    for (sc, whole) in runs {
+        let pb = indicatif::ProgressBar::new(sc.steps() as u64);
+        pb.set_style(
+            indicatif::ProgressStyle::with_template(&format!(
+                "{} {{bar:40}} {{pos}}/{{len}} steps ({{elapsed}}, eta {{eta}})",
+                sc.name
+            ))
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        let t0 = std::time::Instant::now();
+        let mut tick = |p: rijke::master::Progress| {
+            if p.step % 1024 == 0 {
+                pb.set_position(p.step as u64);
+            }
+        };
+        let tr = through_master::run(&sc, &plant_fmu, &ctrl_fmu, Some(&mut tick))
+            .map_err(anyhow::Error::msg)?;
+        pb.finish_and_clear();
+        let wall = t0.elapsed().as_secs_f64();
+        let base = args.out_dir.join(sc.name);
+        write_csv(&base.with_extension("csv"), &tr).map_err(anyhow::Error::msg)?;
+        write_time_figure(&base.with_extension("png"), &sc, &tr).map_err(anyhow::Error::msg)?;
+        if whole {
+            write_spectrum_figure(&args.out_dir.join("fig15.png"), &sc, &tr)
+                .map_err(anyhow::Error::msg)?;
+        }
+        let s = summarise(&sc, &tr, whole);
+        println!("{s}");
+        println!(
+            "  {:.1} s simulated ({} steps) in {wall:.1} s of wall time: {:.2}x real time",
+            sc.stop - sc.start,
+            sc.steps(),
+            (sc.stop - sc.start) / wall
+        );
+        summaries.push(s);
+    }
+    let summary_path = args.out_dir.join("summary.json");
+    std::fs::write(&summary_path, serde_json::to_string_pretty(&summaries)?)
+        .with_context(|| format!("cannot write {}", summary_path.display()))?;
+    println!(
+        "wrote fig13.csv, fig13.png{} and summary.json to {}",
+        if args.skip_experiment {
+            ""
+        } else {
+            ", fig14.csv, fig14.png, fig15.png"
+        },
+        args.out_dir.display()
+    );
+    Ok(())
+}
+
 fn main() {
     let cli = Cli::parse();
     if let Err(e) = run(cli) {
@@ -172,14 +346,8 @@ fn main() {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        None => eig(
-            &ModelOpts {
-                cold: false,
-                params: None,
-            },
-            false,
-            None,
-        ),
+        None => run(Cli::parse_from(["rijke", "simulate"])),
+        Some(Command::Simulate(args)) => simulate(args),
         Some(Command::Eig { model, json, plot }) => eig(&model, json, plot),
         Some(Command::Package { out_dir }) => {
             for f in rijke::fmu::package_all(&out_dir).map_err(anyhow::Error::msg)? {

@@ -4,3 +4,5 @@
 pub mod analysis;
 pub mod report;
 pub mod scenario;
+#[cfg(feature = "master")]
+pub mod through_master;

@@ -1,0 +1,39 @@
+//! The paper's scenario through the co-simulation master and the packaged FMUs reproduces
+//! the in-process run bit for bit (so the criteria of tests/experiment.rs hold for it).
+
+use rijke::control::design::design;
+use rijke::experiment::scenario::{run_in_process, Scenario};
+use rijke::experiment::through_master;
+use rijke::rig::RigParams;
+
+#[test]
+fn master_run_of_the_fmus_equals_the_in_process_run() {
+    let dir = rijke::fmu::package::target_dir().join("fmu-test-cosim");
+    let files = rijke::fmu::package_all(&dir).expect("packaging the FMUs");
+    // Fig. 13 switch times compressed so that every controller acts within 1.5 s.
+    let sc = Scenario {
+        t_on: [Some(0.6), Some(1.0), Some(0.2)],
+        stop: 1.5,
+        ..Scenario::simulation()
+    };
+    let a = through_master::run(&sc, &files[0], &files[1], None).unwrap();
+    let b = run_in_process(&sc, &design(&RigParams::hot()).unwrap()).unwrap();
+    assert_eq!(a.t.len(), b.t.len());
+    assert_eq!(a.t, b.t);
+    for k in 0..a.t.len() {
+        assert_eq!(
+            a.p3[k].to_bits(),
+            b.p3[k].to_bits(),
+            "p_mic[3] at t = {}",
+            a.t[k]
+        );
+        for i in 0..3 {
+            assert_eq!(
+                a.modal[i][k].to_bits(),
+                b.modal[i][k].to_bits(),
+                "mode {i} at t = {}",
+                a.t[k]
+            );
+        }
+    }
+}

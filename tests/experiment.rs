@@ -108,5 +108,10 @@ fn experiment_reduces_the_spectral_peak_by_more_than_60_db() {
     let s = summarise(&sc, &tr, true);
     println!("{s}");
     assert!(s.limit_cycle_p3 > 100.0, "starts in the limit cycle: {s}");
+    assert!(
+        s.limit_cycle_modal[0] > 300.0 && s.limit_cycle_modal[1] > 300.0,
+        "spinning m=5: {s}"
+    );
+    assert!(s.decays[0].rate < -5.0 && s.decays[1].rate < -5.0, "{s}");
     assert!(s.reduction_db > 60.0, "{s}");
 }

@@ -7,6 +7,9 @@ use crate::control::design::Design;
 use crate::control::runtime::ModalController;
 use crate::plant::{Plant, PlantConfig};
 
+/// Initial amplitudes of the experiment's warm-up (cos 5, sin 5, cos 6; Pa).
+pub const EXPERIMENT_A0: [f64; 3] = [50.0, 50.0, 1.0];
+
 /// Controller sample period and communication step (s).
 pub const STEP: f64 = 1.0 / 8192.0;
 
@@ -37,14 +40,20 @@ impl Scenario {
 
     /// Sect. 6.2 (Figs. 14, 15): the plant starts in its limit cycle (a 10 s warm-up without
     /// control, from -10 s to 0), then cos 5 on at 11.2 s, sin 5 at 21.4 s, cos 6 at 30.8 s;
-    /// stop at 35 s.
+    /// stop at 35 s. The warm-up starts mostly along m = 5 (cos 6 at 1 Pa), so the run
+    /// begins in the spinning m = 5 limit cycle, which then holds cos 6 down until the m = 5
+    /// controllers release it: each controller has something to suppress, as in the paper's
+    /// Fig. 14 (the model has no coupling that would give the experiment's mixed cycle).
     pub fn experiment() -> Self {
         Scenario {
             name: "fig14",
             t_on: [Some(11.2), Some(21.4), Some(30.8)],
             start: -10.0,
             stop: 35.0,
-            plant: PlantConfig::default(),
+            plant: PlantConfig {
+                a0: EXPERIMENT_A0,
+                ..PlantConfig::default()
+            },
         }
     }
 

@@ -193,6 +193,9 @@ struct SimulateArgs {
     /// Experiment (Figs. 14-15) switch-on times of cos 5, sin 5, cos 6 (s).
     #[arg(long, default_value = "11.2,21.4,30.8", value_delimiter = ',')]
     experiment_t_on: Vec<String>,
+    /// Initial amplitudes of the experiment's warm-up (cos 5, sin 5, cos 6; Pa).
+    #[arg(long, default_value = "50,50,1", value_delimiter = ',')]
+    experiment_a0: Vec<f64>,
     /// Experiment duration (s) after its 10 s warm-up.
     #[arg(long, default_value_t = 35.0)]
     experiment_stop: f64,
@@ -258,10 +261,16 @@ fn simulate(args: SimulateArgs) -> Result<()> {
     }
     std::fs::create_dir_all(&args.out_dir)
         .with_context(|| format!("cannot create --out-dir {}", args.out_dir.display()))?;
-    let configure = |mut sc: Scenario, t_on: [Option<f64>; 3], stop: f64| {
+    if args.experiment_a0.len() != 3 || args.experiment_a0.iter().any(|a| !a.is_finite()) {
+        bail!(
+            "--experiment-a0 needs three finite amplitudes (cos 5, sin 5, cos 6), got {:?}",
+            args.experiment_a0
+        );
+    }
+    let configure = |mut sc: Scenario, a0: &[f64], t_on: [Option<f64>; 3], stop: f64| {
         sc.plant.noise_seed = args.seed;
         sc.plant.noise_rms = args.noise_rms;
-        sc.plant.a0 = [args.a0[0], args.a0[1], args.a0[2]];
+        sc.plant.a0 = [a0[0], a0[1], a0[2]];
         sc.t_on = t_on;
         sc.stop = stop;
         sc
@@ -269,6 +278,7 @@ fn simulate(args: SimulateArgs) -> Result<()> {
     let mut runs = vec![(
         configure(
             Scenario::simulation(),
+            &args.a0,
             switch_times("--t-on", &args.t_on)?,
             args.stop,
         ),
@@ -278,6 +288,7 @@ fn simulate(args: SimulateArgs) -> Result<()> {
         runs.push((
             configure(
                 Scenario::experiment(),
+                &args.experiment_a0,
                 switch_times("--experiment-t-on", &args.experiment_t_on)?,
                 args.experiment_stop,
             ),

@@ -4,6 +4,17 @@ use crate::rig::RigParams;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
+/// How the linear network is propagated over a step (both exact for held inputs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Propagation {
+    /// Per symmetry block in modal coordinates (`super::fast`); an asymmetric rig, where no
+    /// pattern decomposition applies, uses `Reference`.
+    #[default]
+    Fast,
+    /// Dense matrix exponentials of the decoupled components (`super::exact`).
+    Reference,
+}
+
 /// Everything the nonlinear time-domain plant depends on.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct PlantConfig {
@@ -24,6 +35,9 @@ pub struct PlantConfig {
     pub phase0: [f64; 3],
     /// Internal steps per `noise_dt`: the dead-zone excess is held over one internal step.
     pub substeps: usize,
+    /// The propagation scheme (absent in older configurations: `Fast`).
+    #[serde(default)]
+    pub propagation: Propagation,
 }
 
 impl Default for PlantConfig {
@@ -37,6 +51,7 @@ impl Default for PlantConfig {
             a0: [50.0, 50.0, 100.0],
             phase0: [0.0, -PI / 2.0, 0.0],
             substeps: 1,
+            propagation: Propagation::default(),
         }
     }
 }

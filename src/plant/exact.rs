@@ -31,7 +31,7 @@ pub fn speaker_patterns() -> [Azimuthal; 6] {
 }
 
 /// The orthogonal basis change `x = T z` (before grouping into components).
-fn symmetry_basis(net: &Network) -> DMatrix<f64> {
+pub(crate) fn symmetry_basis(net: &Network) -> DMatrix<f64> {
     let n = net.ss.order();
     let o = &net.orders;
     let mut t = DMatrix::zeros(n, n);
@@ -64,6 +64,23 @@ fn symmetry_basis(net: &Network) -> DMatrix<f64> {
         }
     }
     t
+}
+
+/// The columns of `symmetry_basis` that belong to each tube pattern (in `tube_patterns()`
+/// order): the pattern's share of the open ends, segments and grids.
+pub(crate) fn tube_pattern_columns(net: &Network) -> Vec<Vec<usize>> {
+    let o = &net.orders;
+    let tube_groups = [o.open_ends, o.mic_to_grid, o.grids, o.grid_to_annulus];
+    let mut cols = vec![Vec::new(); tube_patterns().len()];
+    let mut off = 0;
+    for total in tube_groups {
+        let ne = total / N_TUBES;
+        for (b, c) in cols.iter_mut().enumerate() {
+            c.extend((0..ne).map(|i| off + b * ne + i));
+        }
+        off += total;
+    }
+    cols
 }
 
 /// A set of states that evolves on its own (given the inputs).

@@ -5,8 +5,9 @@
 
 use super::config::PlantConfig;
 use super::exact::Propagator;
+use super::fast::FastPropagator;
 use crate::lti::eig::eigen;
-use crate::rig::modal::{mic_basis, CONTROLLED};
+use crate::rig::modal::{mic_basis, tube_patterns, CONTROLLED};
 use crate::rig::network::{self, Network};
 use crate::rig::params::N_TUBES;
 use nalgebra::DVector;
@@ -94,4 +95,49 @@ pub fn initial_state(
         z += w.map(|v| (c * v).re);
     }
     Ok(z)
+}
+
+/// The same initial state for the fast propagator (set into it): the chosen eigenvector is
+/// taken from the unit that owns the target's modal pressure.
+pub fn initial_state_fast(cfg: &PlantConfig, fast: &mut FastPropagator) -> Result<(), String> {
+    let mut xt = DVector::zeros(fast.order());
+    let pats = tube_patterns();
+    for (target, (&a, &phi)) in CONTROLLED.iter().zip(cfg.a0.iter().zip(cfg.phase0.iter())) {
+        if a == 0.0 {
+            continue;
+        }
+        let o = pats
+            .iter()
+            .position(|p| p == target)
+            .ok_or("target is no tube pattern")?;
+        let (states, ac, rows, at) = fast.output_unit(o);
+        let nc = ac.nrows();
+        let (vals, vecs) = eigen(ac)?;
+        let mut best: Option<(f64, DVector<Complex64>)> = None;
+        for (j, lam) in vals.iter().enumerate() {
+            if lam.im < 2.0 * PI * 50.0 {
+                continue;
+            }
+            let w = vecs.column(j);
+            let proj = |r: usize| -> Complex64 { (0..nc).map(|i| w[i] * rows[(r, i)]).sum() };
+            let pt = proj(at);
+            let all: f64 = (0..rows.nrows())
+                .map(|r| proj(r).norm_sqr())
+                .sum::<f64>()
+                .sqrt();
+            if all == 0.0 || pt.norm() < MIN_PATTERN_FRACTION * all {
+                continue;
+            }
+            if best.as_ref().is_none_or(|(re, _)| lam.re > *re) {
+                best = Some((lam.re, w.map(|v| v / pt)));
+            }
+        }
+        let (_, w) = best.ok_or(format!("no eigenvector dominated by the {target} pattern"))?;
+        let c = Complex64::from_polar(a, phi);
+        for (i, &s) in states.iter().enumerate() {
+            xt[s] += (c * w[i]).re;
+        }
+    }
+    fast.set_symmetry_state(&xt);
+    Ok(())
 }

@@ -2,9 +2,10 @@
 
 pub mod config;
 pub mod exact;
+pub mod fast;
 pub mod initial;
 pub mod noise;
 pub mod sim;
 
-pub use config::PlantConfig;
+pub use config::{PlantConfig, Propagation};
 pub use sim::{Plant, PlantState};

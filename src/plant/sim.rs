@@ -7,9 +7,10 @@
 //! grid saturates, so the linear regime is exact and only the saturated part carries a
 //! hold error (measured against finer internal steps in the tests).
 
-use super::config::PlantConfig;
+use super::config::{PlantConfig, Propagation};
 use super::exact::Propagator;
-use super::initial::initial_state;
+use super::fast::{FastPropagator, UnitInfo};
+use super::initial::{initial_state, initial_state_fast};
 use super::noise::Noise;
 use crate::rig::modal::{mic_basis, CONTROLLED};
 use crate::rig::network::{self, Network};
@@ -29,20 +30,32 @@ pub struct PlantState {
     pub noise: Noise,
 }
 
-/// The time-domain plant.
+/// The reference propagation: dense exponentials of the decoupled components.
 #[derive(Clone, Debug)]
-pub struct Plant {
-    cfg: PlantConfig,
+struct Reference {
     prop: Propagator,
     z: DVector<f64>,
     u: DVector<f64>,
-    noise: Noise,
-    time: f64,
     idx_v: [usize; N_SPEAKERS],
     idx_n: [usize; N_TUBES],
     idx_d: [usize; N_TUBES],
     out_p: [usize; N_TUBES],
     out_u: [usize; N_TUBES],
+}
+
+#[derive(Clone, Debug)]
+enum Engine {
+    Reference(Box<Reference>),
+    Fast(Box<FastPropagator>),
+}
+
+/// The time-domain plant.
+#[derive(Clone, Debug)]
+pub struct Plant {
+    cfg: PlantConfig,
+    engine: Engine,
+    noise: Noise,
+    time: f64,
     /// Latest outputs.
     p_mic: [f64; N_TUBES],
     u_us: [f64; N_TUBES],
@@ -61,7 +74,236 @@ impl Plant {
     pub fn new(cfg: PlantConfig) -> Result<Self, String> {
         cfg.validate()?;
         let net: Network = network::build(&cfg.rig, cfg.rig.speakers.gain)?;
-        let prop = Propagator::new(&net, cfg.internal_dt());
+        let engine = if cfg.propagation == Propagation::Fast && cfg.rig.is_symmetric() {
+            let mut fast = FastPropagator::new(&net, cfg.internal_dt())?;
+            initial_state_fast(&cfg, &mut fast)?;
+            Engine::Fast(Box::new(fast))
+        } else {
+            Engine::Reference(Box::new(Reference::new(&cfg, &net)?))
+        };
+        let mut plant = Plant {
+            noise: Noise::new(cfg.noise_seed, cfg.noise_rms, N_TUBES),
+            engine,
+            time: 0.0,
+            p_mic: [0.0; N_TUBES],
+            u_us: [0.0; N_TUBES],
+            e_modal: CONTROLLED.map(mic_basis),
+            cfg,
+        };
+        plant.prepare_inputs(0.0);
+        plant.update_outputs();
+        Ok(plant)
+    }
+
+    /// The propagation in use (`Reference` for an asymmetric rig whatever was asked).
+    pub fn propagation(&self) -> Propagation {
+        match self.engine {
+            Engine::Reference(_) => Propagation::Reference,
+            Engine::Fast(_) => Propagation::Fast,
+        }
+    }
+
+    /// The fast propagator's units (sizes, conditioning), empty for the reference.
+    pub fn unit_info(&self) -> Vec<UnitInfo> {
+        match &self.engine {
+            Engine::Fast(f) => f.unit_info(),
+            Engine::Reference(_) => Vec::new(),
+        }
+    }
+
+    /// Minimum floating-point operations per internal step of the fast formulation
+    /// (`None` for the reference).
+    pub fn flops_per_step(&self, with_excess: bool, with_voltage: bool) -> Option<usize> {
+        match &self.engine {
+            Engine::Fast(f) => Some(f.flops_per_step(with_excess, with_voltage)),
+            Engine::Reference(_) => None,
+        }
+    }
+
+    /// The state in the network's own coordinates (`network::build` state order).
+    pub fn physical_state(&self) -> DVector<f64> {
+        match &self.engine {
+            Engine::Fast(f) => f.physical_state(),
+            Engine::Reference(r) => &r.prop.basis * &r.z,
+        }
+    }
+
+    /// Takes over time, noise and state of another plant with the same configuration but
+    /// possibly another propagation (the state passes through the network's coordinates).
+    pub fn import(&mut self, other: &Plant) -> Result<(), String> {
+        let x = other.physical_state();
+        match &mut self.engine {
+            Engine::Fast(f) => f.set_physical_state(&x)?,
+            Engine::Reference(r) => {
+                if x.len() != r.z.len() {
+                    return Err("state sizes differ".into());
+                }
+                r.z = r.prop.basis.tr_mul(&x);
+            }
+        }
+        self.time = other.time;
+        self.noise = other.noise.clone();
+        self.prepare_inputs(self.time);
+        self.update_outputs();
+        Ok(())
+    }
+
+    pub fn config(&self) -> &PlantConfig {
+        &self.cfg
+    }
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// Microphone pressures (Pa) at the current time.
+    pub fn p_mic(&self) -> &[f64; N_TUBES] {
+        &self.p_mic
+    }
+    /// Heat-release inputs before saturation (m/s).
+    pub fn u_us(&self) -> &[f64; N_TUBES] {
+        &self.u_us
+    }
+    /// Modal pressures cos 5, sin 5, cos 6 (Pa): `e_mic^T p_mic`.
+    pub fn modal_pressures(&self) -> [f64; 3] {
+        let p = DVector::from_row_slice(&self.p_mic);
+        [0, 1, 2].map(|i| self.e_modal[i].dot(&p))
+    }
+    /// Sizes of the independently propagated components (units of the fast propagation).
+    pub fn component_sizes(&self) -> Vec<usize> {
+        match &self.engine {
+            Engine::Reference(r) => r.prop.component_sizes(),
+            Engine::Fast(f) => f.unit_sizes(),
+        }
+    }
+
+    /// Changes the noise level from now on (the random sequence itself is unchanged).
+    pub fn set_noise_rms(&mut self, rms: f64) {
+        self.cfg.noise_rms = rms;
+        self.noise.set_rms(rms);
+    }
+
+    /// Advances by `h > 0` with the speaker voltages `v_act` held.
+    pub fn step(&mut self, v_act: &[f64; N_SPEAKERS], h: f64) -> Result<(), String> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!("step size {h} must be finite and > 0"));
+        }
+        if let Some(j) = v_act.iter().position(|v| !v.is_finite()) {
+            return Err(format!("v_act[{}] = {} is not finite", j + 1, v_act[j]));
+        }
+        match &mut self.engine {
+            Engine::Reference(r) => {
+                for (j, &i) in r.idx_v.iter().enumerate() {
+                    r.u[i] = v_act[j];
+                }
+            }
+            Engine::Fast(f) => f.set_voltages(v_act),
+        }
+        let dt = self.cfg.internal_dt();
+        // Whole internal steps, then a remainder computed from h (not from absolute times) so
+        // that a fixed communication step reuses one discretisation.
+        let ratio = h / dt;
+        let mut whole = ratio.round();
+        if (ratio - whole).abs() > STEP_TOL * ratio.max(1.0) {
+            whole = ratio.floor();
+        }
+        let remainder = h - whole * dt;
+        let t0 = self.time;
+        for k in 0..whole as u64 {
+            self.internal_step(t0 + k as f64 * dt, dt);
+        }
+        if whole * dt < h && remainder > STEP_TOL * dt {
+            self.internal_step(t0 + whole * dt, remainder);
+        }
+        self.time = t0 + h;
+        self.prepare_inputs(self.time);
+        self.update_outputs();
+        if !self.state_finite() {
+            return Err(format!(
+                "the plant state is not finite at t = {}",
+                self.time
+            ));
+        }
+        Ok(())
+    }
+
+    fn internal_step(&mut self, t: f64, dt: f64) {
+        self.prepare_inputs(t);
+        match &mut self.engine {
+            Engine::Reference(r) => r.prop.step(&mut r.z, &r.u, dt),
+            Engine::Fast(f) => f.step(dt),
+        }
+    }
+
+    fn state_finite(&self) -> bool {
+        match &self.engine {
+            Engine::Reference(r) => r.z.iter().all(|v| v.is_finite()),
+            Engine::Fast(f) => f.is_finite(),
+        }
+    }
+
+    /// Noise sample and dead-zone excess for the interval starting at `t`. The noise is a
+    /// function of absolute time (sample `floor(t / noise_dt)`), whatever the stepping.
+    fn prepare_inputs(&mut self, t: f64) {
+        let k = (t / self.cfg.noise_dt + 1e-6).floor().max(0.0) as u64;
+        self.noise.advance_to(k);
+        let s = self.cfg.u_sat;
+        match &mut self.engine {
+            Engine::Reference(r) => r.prepare(&self.noise.value, s, &mut self.u_us),
+            Engine::Fast(f) => f.prepare(&self.noise.value, s, &mut self.u_us),
+        }
+    }
+
+    fn update_outputs(&mut self) {
+        match &self.engine {
+            Engine::Reference(r) => {
+                for t in 0..N_TUBES {
+                    self.p_mic[t] = r.prop.output(r.out_p[t], &r.z, &r.u);
+                }
+            }
+            Engine::Fast(f) => f.p_mic(&mut self.p_mic),
+        }
+    }
+
+    /// A snapshot of everything that evolves.
+    pub fn state(&self) -> PlantState {
+        PlantState {
+            time: self.time,
+            z: match &self.engine {
+                Engine::Reference(r) => r.z.iter().copied().collect(),
+                Engine::Fast(f) => f.state(),
+            },
+            noise: self.noise.clone(),
+        }
+    }
+
+    /// Restores a snapshot taken from a plant with the same configuration.
+    pub fn restore(&mut self, s: &PlantState) -> Result<(), String> {
+        if s.z.iter().any(|v| !v.is_finite()) || !s.time.is_finite() {
+            return Err("state contains non-finite values".into());
+        }
+        match &mut self.engine {
+            Engine::Reference(r) => {
+                if s.z.len() != r.z.len() {
+                    return Err(format!(
+                        "state has {} entries, the plant {}",
+                        s.z.len(),
+                        r.z.len()
+                    ));
+                }
+                r.z.copy_from_slice(&s.z);
+            }
+            Engine::Fast(f) => f.set_state(&s.z)?,
+        }
+        self.time = s.time;
+        self.noise = s.noise.clone();
+        self.prepare_inputs(self.time);
+        self.update_outputs();
+        Ok(())
+    }
+}
+
+impl Reference {
+    fn new(cfg: &PlantConfig, net: &Network) -> Result<Self, String> {
+        let prop = Propagator::new(net, cfg.internal_dt());
         let ss = &net.ss;
         let mut idx_v = [0; N_SPEAKERS];
         for (j, v) in idx_v.iter_mut().enumerate() {
@@ -84,153 +326,30 @@ impl Plant {
                 }
             }
         }
-        let z = initial_state(&cfg, &net, &prop)?;
-        let mut plant = Plant {
-            noise: Noise::new(cfg.noise_seed, cfg.noise_rms, N_TUBES),
+        let z = initial_state(cfg, net, &prop)?;
+        Ok(Reference {
             u: DVector::zeros(ss.n_inputs()),
             prop,
             z,
-            time: 0.0,
             idx_v,
             idx_n,
             idx_d,
             out_p,
             out_u,
-            p_mic: [0.0; N_TUBES],
-            u_us: [0.0; N_TUBES],
-            e_modal: CONTROLLED.map(mic_basis),
-            cfg,
-        };
-        plant.prepare_inputs(0.0);
-        plant.update_outputs();
-        Ok(plant)
+        })
     }
 
-    pub fn config(&self) -> &PlantConfig {
-        &self.cfg
-    }
-    pub fn time(&self) -> f64 {
-        self.time
-    }
-    /// Microphone pressures (Pa) at the current time.
-    pub fn p_mic(&self) -> &[f64; N_TUBES] {
-        &self.p_mic
-    }
-    /// Heat-release inputs before saturation (m/s).
-    pub fn u_us(&self) -> &[f64; N_TUBES] {
-        &self.u_us
-    }
-    /// Modal pressures cos 5, sin 5, cos 6 (Pa): `e_mic^T p_mic`.
-    pub fn modal_pressures(&self) -> [f64; 3] {
-        let p = DVector::from_row_slice(&self.p_mic);
-        [0, 1, 2].map(|i| self.e_modal[i].dot(&p))
-    }
-    /// Sizes of the independently propagated components.
-    pub fn component_sizes(&self) -> Vec<usize> {
-        self.prop.component_sizes()
-    }
-
-    /// Changes the noise level from now on (the random sequence itself is unchanged).
-    pub fn set_noise_rms(&mut self, rms: f64) {
-        self.cfg.noise_rms = rms;
-        self.noise.set_rms(rms);
-    }
-
-    /// Advances by `h > 0` with the speaker voltages `v_act` held.
-    pub fn step(&mut self, v_act: &[f64; N_SPEAKERS], h: f64) -> Result<(), String> {
-        if !(h.is_finite() && h > 0.0) {
-            return Err(format!("step size {h} must be finite and > 0"));
-        }
-        if let Some(j) = v_act.iter().position(|v| !v.is_finite()) {
-            return Err(format!("v_act[{}] = {} is not finite", j + 1, v_act[j]));
-        }
-        for (j, &i) in self.idx_v.iter().enumerate() {
-            self.u[i] = v_act[j];
-        }
-        let dt = self.cfg.internal_dt();
-        // Whole internal steps, then a remainder computed from h (not from absolute times) so
-        // that a fixed communication step reuses one discretisation.
-        let ratio = h / dt;
-        let mut whole = ratio.round();
-        if (ratio - whole).abs() > STEP_TOL * ratio.max(1.0) {
-            whole = ratio.floor();
-        }
-        let remainder = h - whole * dt;
-        let t0 = self.time;
-        for k in 0..whole as u64 {
-            self.internal_step(t0 + k as f64 * dt, dt);
-        }
-        if whole * dt < h && remainder > STEP_TOL * dt {
-            self.internal_step(t0 + whole * dt, remainder);
-        }
-        self.time = t0 + h;
-        self.prepare_inputs(self.time);
-        self.update_outputs();
-        if self.z.iter().any(|v| !v.is_finite()) {
-            return Err(format!(
-                "the plant state is not finite at t = {}",
-                self.time
-            ));
-        }
-        Ok(())
-    }
-
-    fn internal_step(&mut self, t: f64, dt: f64) {
-        self.prepare_inputs(t);
-        self.prop.step(&mut self.z, &self.u, dt);
-    }
-
-    /// Noise sample and dead-zone excess for the interval starting at `t`. The noise is a
-    /// function of absolute time (sample `floor(t / noise_dt)`), whatever the stepping.
-    fn prepare_inputs(&mut self, t: f64) {
-        let k = (t / self.cfg.noise_dt + 1e-6).floor().max(0.0) as u64;
-        self.noise.advance_to(k);
+    fn prepare(&mut self, noise: &[f64], s: f64, u_us: &mut [f64; N_TUBES]) {
         for (t, &i) in self.idx_n.iter().enumerate() {
-            self.u[i] = self.noise.value[t];
+            self.u[i] = noise[t];
         }
         for &i in &self.idx_d {
             self.u[i] = 0.0;
         }
-        let s = self.cfg.u_sat;
         for t in 0..N_TUBES {
             let uu = self.prop.output(self.out_u[t], &self.z, &self.u);
-            self.u_us[t] = uu;
+            u_us[t] = uu;
             self.u[self.idx_d[t]] = uu - uu.clamp(-s, s);
         }
-    }
-
-    fn update_outputs(&mut self) {
-        for t in 0..N_TUBES {
-            self.p_mic[t] = self.prop.output(self.out_p[t], &self.z, &self.u);
-        }
-    }
-
-    /// A snapshot of everything that evolves.
-    pub fn state(&self) -> PlantState {
-        PlantState {
-            time: self.time,
-            z: self.z.iter().copied().collect(),
-            noise: self.noise.clone(),
-        }
-    }
-
-    /// Restores a snapshot taken from a plant with the same configuration.
-    pub fn restore(&mut self, s: &PlantState) -> Result<(), String> {
-        if s.z.len() != self.z.len() {
-            return Err(format!(
-                "state has {} entries, the plant {}",
-                s.z.len(),
-                self.z.len()
-            ));
-        }
-        if s.z.iter().any(|v| !v.is_finite()) || !s.time.is_finite() {
-            return Err("state contains non-finite values".into());
-        }
-        self.time = s.time;
-        self.z.copy_from_slice(&s.z);
-        self.noise = s.noise.clone();
-        self.prepare_inputs(self.time);
-        self.update_outputs();
-        Ok(())
     }
 }

@@ -1,0 +1,861 @@
+//! Fast exact propagation of the symmetric rig's linear network: per symmetry block, in
+//! modal coordinates.
+//!
+//! In the symmetry coordinates of [`super::exact`] (a real DFT over the tubes and over the
+//! speakers) each tube pattern `b` couples only to its annulus modes and, feed-forward, to
+//! the states of the speaker pattern that excites those modes. A *unit* is the smallest set
+//! of states whose dynamics depend only on themselves and the inputs: tube pattern `b`, its
+//! annulus modes and a private copy of the feeding speaker-pattern states. Duplicating a
+//! feed-forward subsystem is exact (each copy sees the same input), so every unit evolves on
+//! its own. Inputs and outputs are transformed into patterns too (`n_b = e_b^T n`,
+//! `d_b = e_b^T d`, `v_a = e_a^T v`; `u_us_k = sum_b e_b[k] u_us_b`), so a unit sees at most
+//! three inputs and owns two outputs.
+//!
+//! Each unit is diagonalised, `A = V diag(lambda) V^-1`, and propagated exactly (zero-order
+//! hold) in modal coordinates `q = V^-1 x`: `q <- exp(lambda h) q + phi(lambda h) h V^-1 B u`
+//! with `phi(z) = (e^z - 1) / z` (`phi(0) = 1`, the structural zero mode). Complex modes are
+//! stored once per conjugate pair (`x = sum 2 Re(v q)` over the pair representatives plus the
+//! real modes). A unit whose eigenvector matrix is badly conditioned falls back to the dense
+//! matrix exponential.
+
+use super::exact::{speaker_patterns, symmetry_basis, tube_pattern_columns};
+use crate::lti::c2d::c2d_zoh;
+use crate::lti::connect::{sparse_left, sparse_right};
+use crate::lti::eig::eigen;
+use crate::lti::StateSpace;
+use crate::rig::modal::{act_basis, mic_basis, tube_patterns};
+use crate::rig::network::{self, Network};
+use crate::rig::params::{N_SPEAKERS, N_TUBES};
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+use serde::Serialize;
+
+/// Relative size below which a transformed matrix entry is round-off of an exact zero.
+const COUPLING_TOL: f64 = 1e-11;
+/// Eigenvector matrices with a larger 2-norm condition number use the dense fallback.
+pub const MAX_COND: f64 = 1e6;
+/// Discretisations kept per unit (the nominal step first).
+const CACHE: usize = 4;
+
+/// Pattern input channels: `v_a` (6 speaker patterns), `n_b`, `d_b` (12 tube patterns each).
+const PIN_V: usize = 0;
+const PIN_N: usize = N_SPEAKERS;
+const PIN_D: usize = N_SPEAKERS + N_TUBES;
+const N_PIN: usize = N_SPEAKERS + 2 * N_TUBES;
+/// Pattern outputs: `p_b`, then `u_us_b`.
+const POUT_U: usize = N_TUBES;
+const N_POUT: usize = 2 * N_TUBES;
+
+fn find_index(names: &[String], name: &str) -> Result<usize, String> {
+    names
+        .iter()
+        .position(|s| s == name)
+        .ok_or(format!("network has no signal {name}"))
+}
+
+/// `phi(z) h` with `phi(z) = (e^z - 1) / z`, `z = lambda h`, accurate for small `|z|`.
+fn zoh_factor(lam: Complex64, h: f64) -> Complex64 {
+    if lam == Complex64::new(0.0, 0.0) {
+        return Complex64::new(h, 0.0);
+    }
+    let (a, b) = (lam.re * h, lam.im * h);
+    let s = (0.5 * b).sin();
+    let em1 = Complex64::new(a.exp_m1() * b.cos() - 2.0 * s * s, a.exp() * b.sin());
+    em1 / lam
+}
+
+/// Dot product with four accumulators (vectorisable, fixed summation order).
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; 4];
+    let mut ca = a.chunks_exact(4);
+    let mut cb = b.chunks_exact(4);
+    for (x, y) in (&mut ca).zip(&mut cb) {
+        acc[0] += x[0] * y[0];
+        acc[1] += x[1] * y[1];
+        acc[2] += x[2] * y[2];
+        acc[3] += x[3] * y[3];
+    }
+    let mut tail = 0.0;
+    for (x, y) in ca.remainder().iter().zip(cb.remainder()) {
+        tail += x * y;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
+/// The discretisation of a modal unit for one step length.
+#[derive(Clone, Debug)]
+struct ModalStep {
+    dt: f64,
+    mu_re: Vec<f64>,
+    mu_im: Vec<f64>,
+    /// Per unit input: the modal input vector `phi(lambda h) h (V^-1 B)_i`.
+    g_re: Vec<Vec<f64>>,
+    g_im: Vec<Vec<f64>>,
+}
+
+#[derive(Clone, Debug)]
+struct Modal {
+    /// Real eigenvalues and conjugate-pair representatives (`Im > 0`).
+    lam: Vec<Complex64>,
+    /// Right eigenvectors of the representatives (unit columns), `n x modes`.
+    v: DMatrix<Complex64>,
+    /// Rows of `V^-1` of the representatives, `modes x n`.
+    vinv: DMatrix<Complex64>,
+    /// `V^-1 B` rows of the representatives, `modes x inputs`.
+    vinv_b: DMatrix<Complex64>,
+    /// 1 for real modes, 2 for pairs.
+    weight: Vec<f64>,
+    /// Output rows in modal coordinates (weight folded in): `y = sum c_re q_re + c_imn q_im`.
+    c_re: Vec<Vec<f64>>,
+    c_imn: Vec<Vec<f64>>,
+    steps: Vec<ModalStep>,
+    q_re: Vec<f64>,
+    q_im: Vec<f64>,
+}
+
+impl Modal {
+    fn discretised(&mut self, dt: f64) -> usize {
+        if let Some(k) = self.steps.iter().position(|s| s.dt == dt) {
+            return k;
+        }
+        let m = self.lam.len();
+        let ni = self.vinv_b.ncols();
+        let mut s = ModalStep {
+            dt,
+            mu_re: vec![0.0; m],
+            mu_im: vec![0.0; m],
+            g_re: vec![vec![0.0; m]; ni],
+            g_im: vec![vec![0.0; m]; ni],
+        };
+        for (j, &lam) in self.lam.iter().enumerate() {
+            let mu = (lam * dt).exp();
+            let f = zoh_factor(lam, dt);
+            let real = lam.im == 0.0;
+            s.mu_re[j] = mu.re;
+            s.mu_im[j] = if real { 0.0 } else { mu.im };
+            for i in 0..ni {
+                let g = f * self.vinv_b[(j, i)];
+                s.g_re[i][j] = g.re;
+                s.g_im[i][j] = if real { 0.0 } else { g.im };
+            }
+        }
+        if self.steps.len() >= CACHE {
+            self.steps.truncate(CACHE - 1);
+        }
+        self.steps.push(s);
+        self.steps.len() - 1
+    }
+
+    fn step(&mut self, u: &[f64], dt: f64) {
+        let k = self.discretised(dt);
+        let s = &self.steps[k];
+        let (qr, qi) = (&mut self.q_re, &mut self.q_im);
+        for (((a, b), &mr), &mi) in qr.iter_mut().zip(qi.iter_mut()).zip(&s.mu_re).zip(&s.mu_im) {
+            let (x, y) = (*a, *b);
+            *a = mr * x - mi * y;
+            *b = mr * y + mi * x;
+        }
+        for (i, &ui) in u.iter().enumerate() {
+            if ui == 0.0 {
+                continue;
+            }
+            for (a, &g) in qr.iter_mut().zip(&s.g_re[i]) {
+                *a += g * ui;
+            }
+            for (b, &g) in qi.iter_mut().zip(&s.g_im[i]) {
+                *b += g * ui;
+            }
+        }
+    }
+
+    fn output(&self, o: usize) -> f64 {
+        dot(&self.c_re[o], &self.q_re) + dot(&self.c_imn[o], &self.q_im)
+    }
+
+    /// Real states of the unit from the modal coordinates.
+    fn physical(&self) -> DVector<f64> {
+        let n = self.v.nrows();
+        let mut x = DVector::zeros(n);
+        for j in 0..self.lam.len() {
+            let q = Complex64::new(self.q_re[j], self.q_im[j]);
+            for i in 0..n {
+                x[i] += self.weight[j] * (self.v[(i, j)] * q).re;
+            }
+        }
+        x
+    }
+
+    fn set_physical(&mut self, x: &DVector<f64>) {
+        for j in 0..self.lam.len() {
+            let q: Complex64 = (0..x.len()).map(|i| self.vinv[(j, i)] * x[i]).sum();
+            self.q_re[j] = q.re;
+            self.q_im[j] = if self.lam[j].im == 0.0 { 0.0 } else { q.im };
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+struct Dense {
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+    c: DMatrix<f64>,
+    steps: Vec<(f64, DMatrix<f64>, DMatrix<f64>)>,
+    x: DVector<f64>,
+    scratch: DVector<f64>,
+    u: DVector<f64>,
+}
+
+impl Dense {
+    fn discretised(&mut self, dt: f64) -> usize {
+        if let Some(k) = self.steps.iter().position(|s| s.0 == dt) {
+            return k;
+        }
+        let n = self.a.nrows();
+        let sys = StateSpace::unnamed(
+            self.a.clone(),
+            self.b.clone(),
+            DMatrix::zeros(0, n),
+            DMatrix::zeros(0, self.b.ncols()),
+        );
+        let d = c2d_zoh(&sys, dt);
+        if self.steps.len() >= CACHE {
+            self.steps.truncate(CACHE - 1);
+        }
+        self.steps.push((dt, d.a, d.b));
+        self.steps.len() - 1
+    }
+
+    fn step(&mut self, u: &[f64], dt: f64) {
+        let k = self.discretised(dt);
+        let (_, phi, gamma) = &self.steps[k];
+        self.u.copy_from_slice(u);
+        self.scratch.gemv(1.0, phi, &self.x, 0.0);
+        if !u.is_empty() {
+            self.scratch.gemv(1.0, gamma, &self.u, 1.0);
+        }
+        std::mem::swap(&mut self.x, &mut self.scratch);
+    }
+}
+
+#[derive(Clone, Debug)]
+enum Kind {
+    Modal(Box<Modal>),
+    Dense(Box<Dense>),
+}
+
+/// One independently propagated unit.
+#[derive(Clone, Debug)]
+struct Unit {
+    /// Its states as columns of the symmetry basis.
+    states: Vec<usize>,
+    /// Pattern input channels reaching it, and the pattern outputs it owns.
+    inputs: Vec<usize>,
+    outputs: Vec<usize>,
+    a: DMatrix<f64>,
+    /// Its output rows over its states.
+    c: DMatrix<f64>,
+    cond: f64,
+    residual: f64,
+    kind: Kind,
+    u: Vec<f64>,
+}
+
+impl Unit {
+    fn state_len(&self) -> usize {
+        match &self.kind {
+            Kind::Modal(m) => 2 * m.lam.len(),
+            Kind::Dense(d) => d.x.len(),
+        }
+    }
+}
+
+/// Per-unit numbers for reports.
+#[derive(Clone, Debug, Serialize)]
+pub struct UnitInfo {
+    pub states: usize,
+    pub inputs: usize,
+    pub outputs: usize,
+    /// Real modes and conjugate pairs (0, 0 for a dense unit).
+    pub real_modes: usize,
+    pub complex_pairs: usize,
+    /// 2-norm condition number of the (unit-column) eigenvector matrix.
+    pub cond: f64,
+    /// `||A V - V Lambda||_F / (||A||_F ||V||_F)`.
+    pub residual: f64,
+    pub dense: bool,
+}
+
+/// The fast propagator with its state and the cached pattern outputs of that state.
+#[derive(Clone, Debug)]
+pub struct FastPropagator {
+    units: Vec<Unit>,
+    /// `x_T = T^T x` (orthogonal symmetry basis).
+    basis: DMatrix<f64>,
+    /// `e_tube[k][b]`, `e_sp[j][a]`.
+    e_tube: [[f64; N_TUBES]; N_TUBES],
+    e_sp: [[f64; N_SPEAKERS]; N_SPEAKERS],
+    /// Physical inputs `[v (6), n (12), d (12)]` and their patterns.
+    u_phys: [f64; N_PIN],
+    u_pat: [f64; N_PIN],
+    /// Pattern outputs of the current state (no feedthrough).
+    y_pat: [f64; N_POUT],
+    /// Direct feedthrough: (physical output, physical input, value), outputs `[p, u_us]`.
+    feed: Vec<(usize, usize, f64)>,
+    /// Which unit owns pattern output `o` and its row there.
+    owner: [(usize, usize); N_POUT],
+}
+
+impl FastPropagator {
+    /// Decomposes the (symmetric) network and prepares the step `dt`.
+    pub fn new(net: &Network, dt: f64) -> Result<Self, String> {
+        let ss = &net.ss;
+        let n = ss.order();
+        let t = symmetry_basis(net);
+        let tt = t.transpose();
+        let at = sparse_left(&tt, &sparse_right(&ss.a, &t));
+        let bt = sparse_left(&tt, &ss.b);
+        let ct = sparse_right(&ss.c, &t);
+
+        let mut e_tube = [[0.0; N_TUBES]; N_TUBES];
+        for (b, pat) in tube_patterns().into_iter().enumerate() {
+            let e = mic_basis(pat);
+            for k in 0..N_TUBES {
+                e_tube[k][b] = e[k];
+            }
+        }
+        let mut e_sp = [[0.0; N_SPEAKERS]; N_SPEAKERS];
+        for (a, pat) in speaker_patterns().into_iter().enumerate() {
+            let e = act_basis(pat);
+            for j in 0..N_SPEAKERS {
+                e_sp[j][a] = e[j];
+            }
+        }
+
+        // Physical channel indices [v, n, d] and outputs [p, u_us].
+        let mut in_idx = [0usize; N_PIN];
+        let mut out_idx = [0usize; N_POUT];
+        for j in 0..N_SPEAKERS {
+            in_idx[PIN_V + j] = find_index(&ss.inputs, &network::v_act(&(j + 1).to_string()))?;
+        }
+        for k in 0..N_TUBES {
+            let l = (k + 1).to_string();
+            in_idx[PIN_N + k] = find_index(&ss.inputs, &network::noise(&l))?;
+            in_idx[PIN_D + k] = find_index(&ss.inputs, &network::excess(&l))?;
+            out_idx[k] = find_index(&ss.outputs, &network::p_mic(&l))?;
+            out_idx[POUT_U + k] = find_index(&ss.outputs, &network::u_us(&l))?;
+        }
+        if in_idx.len() != ss.n_inputs() || out_idx.len() != ss.n_outputs() {
+            return Err("unexpected network channels".into());
+        }
+        // Pattern input columns and output rows.
+        let mut b_pat = DMatrix::<f64>::zeros(n, N_PIN);
+        let mut c_pat = DMatrix::<f64>::zeros(N_POUT, n);
+        for a in 0..N_SPEAKERS {
+            for j in 0..N_SPEAKERS {
+                let col = bt.column(in_idx[PIN_V + j]) * e_sp[j][a];
+                b_pat.column_mut(PIN_V + a).axpy(1.0, &col, 1.0);
+            }
+        }
+        for b in 0..N_TUBES {
+            for k in 0..N_TUBES {
+                let e = e_tube[k][b];
+                for base in [PIN_N, PIN_D] {
+                    let col = bt.column(in_idx[base + k]) * e;
+                    b_pat.column_mut(base + b).axpy(1.0, &col, 1.0);
+                }
+                for base in [0, POUT_U] {
+                    for j in 0..n {
+                        c_pat[(base + b, j)] += e * ct[(out_idx[base + k], j)];
+                    }
+                }
+            }
+        }
+        let mut feed = Vec::new();
+        for (o, &oi) in out_idx.iter().enumerate() {
+            for (i, &ii) in in_idx.iter().enumerate() {
+                let v = ss.d[(oi, ii)];
+                if v != 0.0 {
+                    if o >= POUT_U && i >= PIN_D {
+                        return Err("u_us has direct feedthrough from the dead-zone input".into());
+                    }
+                    feed.push((o, i, v));
+                }
+            }
+        }
+
+        // Units: closures of the tube patterns under "depends on", then of what is left.
+        let amax = at.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let deps: Vec<Vec<usize>> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .filter(|&j| j != i && at[(i, j)].abs() > COUPLING_TOL * amax)
+                    .collect()
+            })
+            .collect();
+        let closure = |seed: &[usize]| -> Vec<usize> {
+            let mut inside = vec![false; n];
+            let mut stack: Vec<usize> = seed.to_vec();
+            for &s in seed {
+                inside[s] = true;
+            }
+            while let Some(i) = stack.pop() {
+                for &j in &deps[i] {
+                    if !inside[j] {
+                        inside[j] = true;
+                        stack.push(j);
+                    }
+                }
+            }
+            (0..n).filter(|&i| inside[i]).collect()
+        };
+        let mut sets: Vec<Vec<usize>> = tube_pattern_columns(net)
+            .iter()
+            .map(|s| closure(s))
+            .collect();
+        let mut covered = vec![false; n];
+        for s in &sets {
+            for &i in s {
+                covered[i] = true;
+            }
+        }
+        for i in 0..n {
+            if !covered[i] {
+                let s = closure(&[i]);
+                for &j in &s {
+                    covered[j] = true;
+                }
+                sets.push(s);
+            }
+        }
+        let total: usize = sets.iter().map(|s| s.len()).sum();
+        if total > n + n / 2 {
+            return Err(format!(
+                "the units overlap too much ({total} states for {n}): not a symmetric rig"
+            ));
+        }
+
+        let bmax = b_pat.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let cmax = c_pat.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let mut owner = [(usize::MAX, 0usize); N_POUT];
+        let mut units = Vec::new();
+        for (ui, s) in sets.into_iter().enumerate() {
+            let a = at.select_rows(&s).select_columns(&s);
+            let bs = b_pat.select_rows(&s);
+            let inputs: Vec<usize> = (0..N_PIN)
+                .filter(|&j| bs.column(j).iter().any(|v| v.abs() > COUPLING_TOL * bmax))
+                .collect();
+            let b = bs.select_columns(&inputs);
+            let mut inside = vec![false; n];
+            for &i in &s {
+                inside[i] = true;
+            }
+            let mut outputs = Vec::new();
+            for o in 0..N_POUT {
+                if owner[o].0 != usize::MAX {
+                    continue;
+                }
+                let support: Vec<usize> = (0..n)
+                    .filter(|&j| c_pat[(o, j)].abs() > COUPLING_TOL * cmax)
+                    .collect();
+                if !support.is_empty() && support.iter().all(|&j| inside[j]) {
+                    owner[o] = (ui, outputs.len());
+                    outputs.push(o);
+                }
+            }
+            let c = c_pat.select_rows(&outputs).select_columns(&s);
+            units.push(Self::unit(s, inputs, outputs, a, b, c, dt)?);
+        }
+        if let Some(o) = owner.iter().position(|o| o.0 == usize::MAX) {
+            return Err(format!("pattern output {o} is not inside one unit"));
+        }
+        let mut p = FastPropagator {
+            units,
+            basis: t,
+            e_tube,
+            e_sp,
+            u_phys: [0.0; N_PIN],
+            u_pat: [0.0; N_PIN],
+            y_pat: [0.0; N_POUT],
+            feed,
+            owner,
+        };
+        p.refresh_outputs();
+        Ok(p)
+    }
+
+    fn unit(
+        states: Vec<usize>,
+        inputs: Vec<usize>,
+        outputs: Vec<usize>,
+        a: DMatrix<f64>,
+        b: DMatrix<f64>,
+        c: DMatrix<f64>,
+        dt: f64,
+    ) -> Result<Unit, String> {
+        let n = a.nrows();
+        let (vals, mut vecs) = eigen(&a)?;
+        for j in 0..n {
+            let nrm = vecs.column(j).norm();
+            if nrm > 0.0 {
+                vecs.column_mut(j).unscale_mut(nrm);
+            }
+        }
+        let sv = vecs.clone().svd(false, false).singular_values;
+        let smin = sv.iter().fold(f64::INFINITY, |m, &v| m.min(v));
+        let smax = sv.iter().fold(0.0f64, |m, &v| m.max(v));
+        let cond = if smin > 0.0 { smax / smin } else { f64::INFINITY };
+        let ac = a.map(|v| Complex64::new(v, 0.0));
+        let lam_d = DMatrix::from_diagonal(&DVector::from_vec(vals.clone()));
+        let resid = (&ac * &vecs - &vecs * lam_d).norm() / (a.norm() * vecs.norm());
+        let n_pos = vals.iter().filter(|v| v.im > 0.0).count();
+        let n_neg = vals.iter().filter(|v| v.im < 0.0).count();
+        let inv = if cond <= MAX_COND && n_pos == n_neg {
+            vecs.clone().lu().try_inverse()
+        } else {
+            None
+        };
+        let kind = match inv {
+            Some(inv) => {
+                let reps: Vec<usize> = (0..n).filter(|&j| vals[j].im >= 0.0).collect();
+                let lam: Vec<Complex64> = reps.iter().map(|&j| vals[j]).collect();
+                let weight: Vec<f64> = lam
+                    .iter()
+                    .map(|l| if l.im == 0.0 { 1.0 } else { 2.0 })
+                    .collect();
+                let v = vecs.select_columns(&reps);
+                let vinv = inv.select_rows(&reps);
+                let bc = b.map(|x| Complex64::new(x, 0.0));
+                let cc = c.map(|x| Complex64::new(x, 0.0));
+                let vinv_b = &vinv * bc;
+                let cv = cc * &v;
+                let m = reps.len();
+                let c_re = (0..outputs.len())
+                    .map(|o| (0..m).map(|j| weight[j] * cv[(o, j)].re).collect())
+                    .collect();
+                let c_imn = (0..outputs.len())
+                    .map(|o| {
+                        (0..m)
+                            .map(|j| {
+                                if lam[j].im == 0.0 {
+                                    0.0
+                                } else {
+                                    -weight[j] * cv[(o, j)].im
+                                }
+                            })
+                            .collect()
+                    })
+                    .collect();
+                let mut md = Modal {
+                    lam,
+                    v,
+                    vinv,
+                    vinv_b,
+                    weight,
+                    c_re,
+                    c_imn,
+                    steps: Vec::new(),
+                    q_re: vec![0.0; m],
+                    q_im: vec![0.0; m],
+                };
+                md.discretised(dt);
+                Kind::Modal(Box::new(md))
+            }
+            None => {
+                let mut d = Dense {
+                    x: DVector::zeros(n),
+                    scratch: DVector::zeros(n),
+                    u: DVector::zeros(b.ncols()),
+                    a: a.clone(),
+                    b,
+                    c: c.clone(),
+                    steps: Vec::new(),
+                };
+                d.discretised(dt);
+                Kind::Dense(Box::new(d))
+            }
+        };
+        Ok(Unit {
+            u: vec![0.0; inputs.len()],
+            states,
+            inputs,
+            outputs,
+            a,
+            c,
+            cond,
+            residual: resid,
+            kind,
+        })
+    }
+
+    /// Per-unit sizes, conditioning and kind.
+    pub fn unit_info(&self) -> Vec<UnitInfo> {
+        self.units
+            .iter()
+            .map(|u| {
+                let (real, pairs, dense) = match &u.kind {
+                    Kind::Modal(m) => {
+                        let r = m.lam.iter().filter(|l| l.im == 0.0).count();
+                        (r, m.lam.len() - r, false)
+                    }
+                    Kind::Dense(_) => (0, 0, true),
+                };
+                UnitInfo {
+                    states: u.states.len(),
+                    inputs: u.inputs.len(),
+                    outputs: u.outputs.len(),
+                    real_modes: real,
+                    complex_pairs: pairs,
+                    cond: u.cond,
+                    residual: u.residual,
+                    dense,
+                }
+            })
+            .collect()
+    }
+
+    pub fn unit_sizes(&self) -> Vec<usize> {
+        self.units.iter().map(|u| u.states.len()).collect()
+    }
+
+    /// Speaker voltages, held until changed.
+    pub fn set_voltages(&mut self, v: &[f64; N_SPEAKERS]) {
+        self.u_phys[PIN_V..PIN_V + N_SPEAKERS].copy_from_slice(v);
+        for a in 0..N_SPEAKERS {
+            self.u_pat[PIN_V + a] = (0..N_SPEAKERS).map(|j| self.e_sp[j][a] * v[j]).sum();
+        }
+    }
+
+    fn set_tube_inputs(&mut self, base: usize, x: &[f64; N_TUBES]) {
+        self.u_phys[base..base + N_TUBES].copy_from_slice(x);
+        if x.iter().all(|&v| v == 0.0) {
+            self.u_pat[base..base + N_TUBES].fill(0.0);
+            return;
+        }
+        for b in 0..N_TUBES {
+            let mut s = 0.0;
+            for (k, &xk) in x.iter().enumerate() {
+                s += self.e_tube[k][b] * xk;
+            }
+            self.u_pat[base + b] = s;
+        }
+    }
+
+    /// Physical output `o` (`p_mic` 0..12, `u_us` 12..24) with feedthrough.
+    fn output(&self, o: usize) -> f64 {
+        let (base, k) = if o < POUT_U { (0, o) } else { (POUT_U, o - POUT_U) };
+        let mut y = 0.0;
+        for b in 0..N_TUBES {
+            y += self.e_tube[k][b] * self.y_pat[base + b];
+        }
+        for &(oo, i, v) in &self.feed {
+            if oo == o {
+                y += v * self.u_phys[i];
+            }
+        }
+        y
+    }
+
+    /// Sets the noise, computes `u_us` (with zero excess) and sets the dead-zone excess.
+    pub fn prepare(&mut self, noise: &[f64], u_sat: f64, u_us: &mut [f64; N_TUBES]) {
+        let mut nz = [0.0; N_TUBES];
+        nz.copy_from_slice(&noise[..N_TUBES]);
+        self.set_tube_inputs(PIN_N, &nz);
+        self.set_tube_inputs(PIN_D, &[0.0; N_TUBES]);
+        let mut d = [0.0; N_TUBES];
+        for k in 0..N_TUBES {
+            let uu = self.output(POUT_U + k);
+            u_us[k] = uu;
+            d[k] = uu - uu.clamp(-u_sat, u_sat);
+        }
+        self.set_tube_inputs(PIN_D, &d);
+    }
+
+    /// Microphone pressures with the current inputs.
+    pub fn p_mic(&self, p: &mut [f64; N_TUBES]) {
+        for (k, pk) in p.iter_mut().enumerate() {
+            *pk = self.output(k);
+        }
+    }
+
+    /// Exact step over `dt` with the inputs held.
+    pub fn step(&mut self, dt: f64) {
+        for unit in &mut self.units {
+            for (x, &i) in unit.u.iter_mut().zip(&unit.inputs) {
+                *x = self.u_pat[i];
+            }
+            match &mut unit.kind {
+                Kind::Modal(m) => m.step(&unit.u, dt),
+                Kind::Dense(d) => d.step(&unit.u, dt),
+            }
+        }
+        self.refresh_outputs();
+    }
+
+    fn refresh_outputs(&mut self) {
+        for (o, &(ui, r)) in self.owner.iter().enumerate() {
+            let unit = &self.units[ui];
+            self.y_pat[o] = match &unit.kind {
+                Kind::Modal(m) => m.output(r),
+                Kind::Dense(d) => d.c.row(r).dot(&d.x.transpose()),
+            };
+        }
+    }
+
+    /// The state as a flat vector (modal coordinates as re, im pairs; dense units as is).
+    pub fn state(&self) -> Vec<f64> {
+        let mut s = Vec::with_capacity(self.state_len());
+        for u in &self.units {
+            match &u.kind {
+                Kind::Modal(m) => {
+                    for (r, i) in m.q_re.iter().zip(&m.q_im) {
+                        s.push(*r);
+                        s.push(*i);
+                    }
+                }
+                Kind::Dense(d) => s.extend(d.x.iter()),
+            }
+        }
+        s
+    }
+
+    /// Whether every state is finite.
+    pub fn is_finite(&self) -> bool {
+        self.units.iter().all(|u| match &u.kind {
+            Kind::Modal(m) => m.q_re.iter().chain(&m.q_im).all(|v| v.is_finite()),
+            Kind::Dense(d) => d.x.iter().all(|v| v.is_finite()),
+        })
+    }
+
+    pub fn state_len(&self) -> usize {
+        self.units.iter().map(|u| u.state_len()).sum()
+    }
+
+    pub fn set_state(&mut self, s: &[f64]) -> Result<(), String> {
+        if s.len() != self.state_len() {
+            return Err(format!(
+                "state has {} entries, the fast plant {}",
+                s.len(),
+                self.state_len()
+            ));
+        }
+        let mut off = 0;
+        for u in &mut self.units {
+            match &mut u.kind {
+                Kind::Modal(m) => {
+                    for j in 0..m.lam.len() {
+                        m.q_re[j] = s[off + 2 * j];
+                        m.q_im[j] = s[off + 2 * j + 1];
+                    }
+                    off += 2 * m.lam.len();
+                }
+                Kind::Dense(d) => {
+                    let n = d.x.len();
+                    d.x.copy_from_slice(&s[off..off + n]);
+                    off += n;
+                }
+            }
+        }
+        self.refresh_outputs();
+        Ok(())
+    }
+
+    /// The state in the network's own coordinates (duplicated speaker states taken from the
+    /// first unit holding them).
+    pub fn physical_state(&self) -> DVector<f64> {
+        let n = self.basis.nrows();
+        let mut xt = DVector::zeros(n);
+        let mut done = vec![false; n];
+        for u in &self.units {
+            let x = match &u.kind {
+                Kind::Modal(m) => m.physical(),
+                Kind::Dense(d) => d.x.clone(),
+            };
+            for (i, &s) in u.states.iter().enumerate() {
+                if !done[s] {
+                    xt[s] = x[i];
+                    done[s] = true;
+                }
+            }
+        }
+        &self.basis * xt
+    }
+
+    /// Sets the state from the network's own coordinates.
+    pub fn set_physical_state(&mut self, x: &DVector<f64>) -> Result<(), String> {
+        if x.len() != self.basis.nrows() {
+            return Err(format!(
+                "state has {} entries, the network {}",
+                x.len(),
+                self.basis.nrows()
+            ));
+        }
+        let xt = self.basis.tr_mul(x);
+        self.set_symmetry_state(&xt);
+        Ok(())
+    }
+
+    /// The unit owning pattern output `o`: its states (symmetry-basis columns), state matrix
+    /// and its microphone-pattern output rows.
+    /// Also the row of `o` among those rows.
+    pub(crate) fn output_unit(&self, o: usize) -> (&[usize], &DMatrix<f64>, DMatrix<f64>, usize) {
+        let u = &self.units[self.owner[o].0];
+        let rows: Vec<usize> = (0..u.outputs.len())
+            .filter(|&r| u.outputs[r] < POUT_U)
+            .collect();
+        let at = rows.iter().position(|&r| u.outputs[r] == o).unwrap_or(0);
+        (&u.states, &u.a, u.c.select_rows(&rows), at)
+    }
+
+    /// Number of states in the symmetry basis.
+    pub(crate) fn order(&self) -> usize {
+        self.basis.nrows()
+    }
+
+    /// Sets the state from symmetry-basis coordinates `x_T = T^T x`.
+    pub(crate) fn set_symmetry_state(&mut self, xt: &DVector<f64>) {
+        for u in &mut self.units {
+            let xs = DVector::from_iterator(u.states.len(), u.states.iter().map(|&s| xt[s]));
+            match &mut u.kind {
+                Kind::Modal(m) => m.set_physical(&xs),
+                Kind::Dense(d) => d.x.copy_from(&xs),
+            }
+        }
+        self.refresh_outputs();
+    }
+
+    /// Operation count of one step with `active` inputs per unit among those it has: the
+    /// minimum floating-point operations of this formulation.
+    pub fn flops_per_step(&self, with_excess: bool, with_voltage: bool) -> usize {
+        let mut f = 0;
+        for u in &self.units {
+            let active = u
+                .inputs
+                .iter()
+                .filter(|&&i| {
+                    (PIN_N..PIN_D).contains(&i)
+                        || (with_excess && i >= PIN_D)
+                        || (with_voltage && i < PIN_N)
+                })
+                .count();
+            match &u.kind {
+                Kind::Modal(m) => {
+                    let pairs = m.lam.iter().filter(|l| l.im != 0.0).count();
+                    let real = m.lam.len() - pairs;
+                    // pair: 6 (mu q), 4 per input, 4 per output; real: 1, 2, 2.
+                    f += pairs * (6 + 4 * active + 4 * u.outputs.len());
+                    f += real * (1 + 2 * active + 2 * u.outputs.len());
+                }
+                Kind::Dense(d) => {
+                    let n = d.x.len();
+                    f += 2 * n * (n + active) + 2 * n * u.outputs.len();
+                }
+            }
+        }
+        // Pattern transforms: noise (and excess) in, u_us and p out (12 x 12 each).
+        let transforms = 2 + 1 + usize::from(with_excess);
+        f + transforms * 2 * N_TUBES * N_TUBES + usize::from(with_voltage) * 72
+    }
+}

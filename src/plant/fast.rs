@@ -85,6 +85,14 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
+/// The feeder's states of a modal unit taken from symmetry-basis coordinates.
+fn feeder_state(m: &Modal, xt: &DVector<f64>) -> DVector<f64> {
+    match &m.feed {
+        Some(f) => DVector::from_iterator(f.states.len(), f.states.iter().map(|&s| xt[s])),
+        None => DVector::zeros(0),
+    }
+}
+
 /// The discretisation of a modal unit for one step length.
 #[derive(Clone, Debug)]
 struct ModalStep {
@@ -94,6 +102,18 @@ struct ModalStep {
     /// Per unit input: the modal input vector `phi(lambda h) h (V^-1 B)_i`.
     g_re: Vec<Vec<f64>>,
     g_im: Vec<Vec<f64>>,
+}
+
+/// A feed-forward subsystem (another unit, dense) that drives a modal unit.
+#[derive(Clone, Debug)]
+struct ModalFeed {
+    unit: usize,
+    /// Its states (symmetry-basis columns).
+    states: Vec<usize>,
+    /// `q = V^-1 x_R - ytil x_F` (representatives x feeder states).
+    ytil: DMatrix<Complex64>,
+    /// The feeder's contribution to the outputs, `C_R Y`.
+    c_feed: Vec<Vec<f64>>,
 }
 
 #[derive(Clone, Debug)]
@@ -111,6 +131,7 @@ struct Modal {
     /// Output rows in modal coordinates (weight folded in): `y = sum c_re q_re + c_imn q_im`.
     c_re: Vec<Vec<f64>>,
     c_imn: Vec<Vec<f64>>,
+    feed: Option<ModalFeed>,
     steps: Vec<ModalStep>,
     q_re: Vec<f64>,
     q_im: Vec<f64>,
@@ -171,16 +192,29 @@ impl Modal {
         }
     }
 
-    fn output(&self, o: usize) -> f64 {
-        dot(&self.c_re[o], &self.q_re) + dot(&self.c_imn[o], &self.q_im)
+    /// Output row `o` given the feeder's state `xf` (empty without a feeder).
+    fn output(&self, o: usize, xf: &[f64]) -> f64 {
+        let y = dot(&self.c_re[o], &self.q_re) + dot(&self.c_imn[o], &self.q_im);
+        match &self.feed {
+            Some(f) => y + dot(&f.c_feed[o], xf),
+            None => y,
+        }
     }
 
-    /// Real states of the unit from the modal coordinates.
-    fn physical(&self) -> DVector<f64> {
+    /// `Y~_j x_F` for mode `j`.
+    fn feed_term(&self, j: usize, xf: &DVector<f64>) -> Complex64 {
+        match &self.feed {
+            Some(f) => (0..xf.len()).map(|i| f.ytil[(j, i)] * xf[i]).sum(),
+            None => Complex64::new(0.0, 0.0),
+        }
+    }
+
+    /// Real states of the unit from the modal coordinates (and the feeder's states).
+    fn physical(&self, xf: &DVector<f64>) -> DVector<f64> {
         let n = self.v.nrows();
         let mut x = DVector::zeros(n);
         for j in 0..self.lam.len() {
-            let q = Complex64::new(self.q_re[j], self.q_im[j]);
+            let q = Complex64::new(self.q_re[j], self.q_im[j]) + self.feed_term(j, xf);
             for i in 0..n {
                 x[i] += self.weight[j] * (self.v[(i, j)] * q).re;
             }
@@ -188,9 +222,10 @@ impl Modal {
         x
     }
 
-    fn set_physical(&mut self, x: &DVector<f64>) {
+    fn set_physical(&mut self, x: &DVector<f64>, xf: &DVector<f64>) {
         for j in 0..self.lam.len() {
-            let q: Complex64 = (0..x.len()).map(|i| self.vinv[(j, i)] * x[i]).sum();
+            let q: Complex64 = (0..x.len()).map(|i| self.vinv[(j, i)] * x[i]).sum::<Complex64>()
+                - self.feed_term(j, xf);
             self.q_re[j] = q.re;
             self.q_im[j] = if self.lam[j].im == 0.0 { 0.0 } else { q.im };
         }
@@ -246,11 +281,27 @@ enum Kind {
     Dense(Box<Dense>),
 }
 
+/// What a unit is built from: its span (own states, then the feeder's), the inputs reaching
+/// the span, the outputs it owns, and the span's matrices.
+struct UnitSpec {
+    span: Vec<usize>,
+    nr: usize,
+    feeder: Option<usize>,
+    inputs: Vec<usize>,
+    outputs: Vec<usize>,
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+    c: DMatrix<f64>,
+    force_dense: bool,
+}
+
 /// One independently propagated unit.
 #[derive(Clone, Debug)]
 struct Unit {
     /// Its states as columns of the symmetry basis.
     states: Vec<usize>,
+    /// Its own states and those of its feeder (the span of `a`, `c`).
+    span: Vec<usize>,
     /// Pattern input channels reaching it, and the pattern outputs it owns.
     inputs: Vec<usize>,
     outputs: Vec<usize>,
@@ -411,15 +462,32 @@ impl FastPropagator {
             }
             (0..n).filter(|&i| inside[i]).collect()
         };
-        let mut sets: Vec<Vec<usize>> = tube_pattern_columns(net)
-            .iter()
-            .map(|s| closure(s))
-            .collect();
+        // Tube pattern b: its closure S_b splits into the feeder F_b (states that do not
+        // depend on the pattern: the speaker-pattern states) and the rest R_b.
+        let mut feeders: Vec<Vec<usize>> = Vec::new();
+        let mut specs: Vec<(Vec<usize>, Option<usize>)> = Vec::new();
         let mut covered = vec![false; n];
-        for s in &sets {
-            for &i in s {
+        for seed in tube_pattern_columns(net) {
+            let s = closure(&seed);
+            let mut is_seed = vec![false; n];
+            for &i in &seed {
+                is_seed[i] = true;
+            }
+            let (f, r): (Vec<usize>, Vec<usize>) = s
+                .iter()
+                .partition(|&&i| !closure(&[i]).iter().any(|&j| is_seed[j]));
+            for &i in &s {
                 covered[i] = true;
             }
+            let fi = if f.is_empty() {
+                None
+            } else if let Some(k) = feeders.iter().position(|x| *x == f) {
+                Some(k)
+            } else {
+                feeders.push(f);
+                Some(feeders.len() - 1)
+            };
+            specs.push((r, fi));
         }
         for i in 0..n {
             if !covered[i] {
@@ -427,10 +495,11 @@ impl FastPropagator {
                 for &j in &s {
                     covered[j] = true;
                 }
-                sets.push(s);
+                specs.push((s, None));
             }
         }
-        let total: usize = sets.iter().map(|s| s.len()).sum();
+        let total: usize =
+            feeders.iter().map(|s| s.len()).sum::<usize>() + specs.iter().map(|s| s.0.len()).sum::<usize>();
         if total > n + n / 2 {
             return Err(format!(
                 "the units overlap too much ({total} states for {n}): not a symmetric rig"
@@ -440,8 +509,20 @@ impl FastPropagator {
         let bmax = b_pat.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let cmax = c_pat.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let mut owner = [(usize::MAX, 0usize); N_POUT];
-        let mut units = Vec::new();
-        for (ui, s) in sets.into_iter().enumerate() {
+        let mut units: Vec<Unit> = Vec::new();
+        let n_feed = feeders.len();
+        let all: Vec<(Vec<usize>, Option<usize>, bool)> = feeders
+            .into_iter()
+            .map(|f| (f, None, true))
+            .chain(specs.into_iter().map(|(r, f)| (r, f, false)))
+            .collect();
+        let feeder_states: Vec<Vec<usize>> = all[..n_feed].iter().map(|x| x.0.clone()).collect();
+        for (ui, (r, fi, is_feeder)) in all.into_iter().enumerate() {
+            let nr = r.len();
+            let mut s = r;
+            if let Some(f) = fi {
+                s.extend(&feeder_states[f]);
+            }
             let a = at.select_rows(&s).select_columns(&s);
             let bs = b_pat.select_rows(&s);
             let inputs: Vec<usize> = (0..N_PIN)
@@ -449,7 +530,7 @@ impl FastPropagator {
                 .collect();
             let b = bs.select_columns(&inputs);
             let mut inside = vec![false; n];
-            for &i in &s {
+            for &i in &s[..nr] {
                 inside[i] = true;
             }
             let mut outputs = Vec::new();
@@ -466,7 +547,18 @@ impl FastPropagator {
                 }
             }
             let c = c_pat.select_rows(&outputs).select_columns(&s);
-            units.push(Self::unit(s, inputs, outputs, a, b, c, dt)?);
+            let spec = UnitSpec {
+                span: s,
+                nr,
+                feeder: fi,
+                inputs,
+                outputs,
+                a,
+                b,
+                c,
+                force_dense: is_feeder,
+            };
+            units.push(Self::unit(spec, dt)?);
         }
         if let Some(o) = owner.iter().position(|o| o.0 == usize::MAX) {
             return Err(format!("pattern output {o} is not inside one unit"));
@@ -486,18 +578,21 @@ impl FastPropagator {
         Ok(p)
     }
 
-    fn unit(
-        states: Vec<usize>,
-        inputs: Vec<usize>,
-        outputs: Vec<usize>,
-        a: DMatrix<f64>,
-        b: DMatrix<f64>,
-        c: DMatrix<f64>,
-        dt: f64,
-    ) -> Result<Unit, String> {
-        let n = a.nrows();
-        let (vals, mut vecs) = eigen(&a)?;
-        for j in 0..n {
+    fn unit(spec: UnitSpec, dt: f64) -> Result<Unit, String> {
+        let UnitSpec {
+            span,
+            nr,
+            feeder,
+            inputs,
+            outputs,
+            a,
+            b,
+            c,
+            force_dense,
+        } = spec;
+        let arr = a.view((0, 0), (nr, nr)).into_owned();
+        let (vals, mut vecs) = eigen(&arr)?;
+        for j in 0..nr {
             let nrm = vecs.column(j).norm();
             if nrm > 0.0 {
                 vecs.column_mut(j).unscale_mut(nrm);
@@ -507,79 +602,115 @@ impl FastPropagator {
         let smin = sv.iter().fold(f64::INFINITY, |m, &v| m.min(v));
         let smax = sv.iter().fold(0.0f64, |m, &v| m.max(v));
         let cond = if smin > 0.0 { smax / smin } else { f64::INFINITY };
-        let ac = a.map(|v| Complex64::new(v, 0.0));
+        let ac = arr.map(|v| Complex64::new(v, 0.0));
         let lam_d = DMatrix::from_diagonal(&DVector::from_vec(vals.clone()));
-        let resid = (&ac * &vecs - &vecs * lam_d).norm() / (a.norm() * vecs.norm());
+        let resid = (&ac * &vecs - &vecs * lam_d).norm() / (arr.norm() * vecs.norm());
         let n_pos = vals.iter().filter(|v| v.im > 0.0).count();
         let n_neg = vals.iter().filter(|v| v.im < 0.0).count();
-        let inv = if cond <= MAX_COND && n_pos == n_neg {
+        let inv = if !force_dense && cond <= MAX_COND && n_pos == n_neg {
             vecs.clone().lu().try_inverse()
         } else {
             None
         };
-        let kind = match inv {
-            Some(inv) => {
-                let reps: Vec<usize> = (0..n).filter(|&j| vals[j].im >= 0.0).collect();
-                let lam: Vec<Complex64> = reps.iter().map(|&j| vals[j]).collect();
-                let weight: Vec<f64> = lam
-                    .iter()
-                    .map(|l| if l.im == 0.0 { 1.0 } else { 2.0 })
-                    .collect();
-                let v = vecs.select_columns(&reps);
-                let vinv = inv.select_rows(&reps);
-                let bc = b.map(|x| Complex64::new(x, 0.0));
-                let cc = c.map(|x| Complex64::new(x, 0.0));
-                let vinv_b = &vinv * bc;
-                let cv = cc * &v;
-                let m = reps.len();
-                let c_re = (0..outputs.len())
-                    .map(|o| (0..m).map(|j| weight[j] * cv[(o, j)].re).collect())
-                    .collect();
-                let c_imn = (0..outputs.len())
+        let cplx = |m: DMatrix<f64>| m.map(|x| Complex64::new(x, 0.0));
+        let modal = inv.and_then(|inv| {
+            let reps: Vec<usize> = (0..nr).filter(|&j| vals[j].im >= 0.0).collect();
+            let lam: Vec<Complex64> = reps.iter().map(|&j| vals[j]).collect();
+            let weight: Vec<f64> = lam
+                .iter()
+                .map(|l| if l.im == 0.0 { 1.0 } else { 2.0 })
+                .collect();
+            let v = vecs.select_columns(&reps);
+            let vinv = inv.select_rows(&reps);
+            let m = reps.len();
+            let nf = span.len() - nr;
+            let b_r = cplx(b.rows(0, nr).into_owned());
+            let mut vinv_b = &vinv * b_r;
+            let cv = cplx(c.columns(0, nr).into_owned()) * &v;
+            let mut feed = None;
+            if let Some(fu) = feeder {
+                // Sylvester: q = V^-1 x_R - Y~ x_F decouples R from F when
+                // Y~_j (lambda_j I - A_FF) = -(V^-1 A_RF)_j.
+                let arf = cplx(a.view((0, nr), (nr, nf)).into_owned());
+                let aff = cplx(a.view((nr, nr), (nf, nf)).into_owned());
+                let rhs = &vinv * arf;
+                let mut ytil = DMatrix::zeros(m, nf);
+                for j in 0..m {
+                    let mt = (DMatrix::identity(nf, nf) * lam[j] - &aff).transpose();
+                    let r = -rhs.row(j).transpose();
+                    let y = mt.lu().solve(&r)?;
+                    ytil.row_mut(j).copy_from(&y.transpose());
+                }
+                let b_f = cplx(b.rows(nr, nf).into_owned());
+                vinv_b -= &ytil * b_f;
+                let c_feed = (0..outputs.len())
                     .map(|o| {
-                        (0..m)
-                            .map(|j| {
-                                if lam[j].im == 0.0 {
-                                    0.0
-                                } else {
-                                    -weight[j] * cv[(o, j)].im
-                                }
-                            })
+                        (0..nf)
+                            .map(|i| (0..m).map(|j| weight[j] * (cv[(o, j)] * ytil[(j, i)]).re).sum())
                             .collect()
                     })
                     .collect();
-                let mut md = Modal {
-                    lam,
-                    v,
-                    vinv,
-                    vinv_b,
-                    weight,
-                    c_re,
-                    c_imn,
-                    steps: Vec::new(),
-                    q_re: vec![0.0; m],
-                    q_im: vec![0.0; m],
-                };
-                md.discretised(dt);
-                Kind::Modal(Box::new(md))
+                feed = Some(ModalFeed {
+                    unit: fu,
+                    states: span[nr..].to_vec(),
+                    ytil,
+                    c_feed,
+                });
             }
+            let c_re = (0..outputs.len())
+                .map(|o| (0..m).map(|j| weight[j] * cv[(o, j)].re).collect())
+                .collect();
+            let c_imn = (0..outputs.len())
+                .map(|o| {
+                    (0..m)
+                        .map(|j| {
+                            if lam[j].im == 0.0 {
+                                0.0
+                            } else {
+                                -weight[j] * cv[(o, j)].im
+                            }
+                        })
+                        .collect()
+                })
+                .collect();
+            let mut md = Modal {
+                lam,
+                v,
+                vinv,
+                vinv_b,
+                weight,
+                c_re,
+                c_imn,
+                feed,
+                steps: Vec::new(),
+                q_re: vec![0.0; m],
+                q_im: vec![0.0; m],
+            };
+            md.discretised(dt);
+            Some(md)
+        });
+        let (states, kind) = match modal {
+            Some(md) => (span[..nr].to_vec(), Kind::Modal(Box::new(md))),
             None => {
+                // Dense over the whole span (its own copy of any feeder states).
+                let ns = span.len();
                 let mut d = Dense {
-                    x: DVector::zeros(n),
-                    scratch: DVector::zeros(n),
+                    x: DVector::zeros(ns),
+                    scratch: DVector::zeros(ns),
                     u: DVector::zeros(b.ncols()),
                     a: a.clone(),
-                    b,
+                    b: b.clone(),
                     c: c.clone(),
                     steps: Vec::new(),
                 };
                 d.discretised(dt);
-                Kind::Dense(Box::new(d))
+                (span.clone(), Kind::Dense(Box::new(d)))
             }
         };
         Ok(Unit {
             u: vec![0.0; inputs.len()],
             states,
+            span,
             inputs,
             outputs,
             a,
@@ -645,7 +776,11 @@ impl FastPropagator {
 
     /// Physical output `o` (`p_mic` 0..12, `u_us` 12..24) with feedthrough.
     fn output(&self, o: usize) -> f64 {
-        let (base, k) = if o < POUT_U { (0, o) } else { (POUT_U, o - POUT_U) };
+        let (base, k) = if o < POUT_U {
+            (0, o)
+        } else {
+            (POUT_U, o - POUT_U)
+        };
         let mut y = 0.0;
         for b in 0..N_TUBES {
             y += self.e_tube[k][b] * self.y_pat[base + b];
@@ -698,7 +833,16 @@ impl FastPropagator {
         for (o, &(ui, r)) in self.owner.iter().enumerate() {
             let unit = &self.units[ui];
             self.y_pat[o] = match &unit.kind {
-                Kind::Modal(m) => m.output(r),
+                Kind::Modal(m) => {
+                    let xf: &[f64] = match &m.feed {
+                        Some(f) => match &self.units[f.unit].kind {
+                            Kind::Dense(d) => d.x.as_slice(),
+                            Kind::Modal(_) => unreachable!("feeders are dense"),
+                        },
+                        None => &[],
+                    };
+                    m.output(r, xf)
+                }
                 Kind::Dense(d) => d.c.row(r).dot(&d.x.transpose()),
             };
         }
@@ -768,9 +912,10 @@ impl FastPropagator {
         let n = self.basis.nrows();
         let mut xt = DVector::zeros(n);
         let mut done = vec![false; n];
+        // Feeders come first, so their states are in `xt` when a modal unit needs them.
         for u in &self.units {
             let x = match &u.kind {
-                Kind::Modal(m) => m.physical(),
+                Kind::Modal(m) => m.physical(&feeder_state(m, &xt)),
                 Kind::Dense(d) => d.x.clone(),
             };
             for (i, &s) in u.states.iter().enumerate() {
@@ -806,7 +951,7 @@ impl FastPropagator {
             .filter(|&r| u.outputs[r] < POUT_U)
             .collect();
         let at = rows.iter().position(|&r| u.outputs[r] == o).unwrap_or(0);
-        (&u.states, &u.a, u.c.select_rows(&rows), at)
+        (&u.span, &u.a, u.c.select_rows(&rows), at)
     }
 
     /// Number of states in the symmetry basis.
@@ -819,7 +964,10 @@ impl FastPropagator {
         for u in &mut self.units {
             let xs = DVector::from_iterator(u.states.len(), u.states.iter().map(|&s| xt[s]));
             match &mut u.kind {
-                Kind::Modal(m) => m.set_physical(&xs),
+                Kind::Modal(m) => {
+                    let xf = feeder_state(m, xt);
+                    m.set_physical(&xs, &xf)
+                }
                 Kind::Dense(d) => d.x.copy_from(&xs),
             }
         }
@@ -847,6 +995,9 @@ impl FastPropagator {
                     // pair: 6 (mu q), 4 per input, 4 per output; real: 1, 2, 2.
                     f += pairs * (6 + 4 * active + 4 * u.outputs.len());
                     f += real * (1 + 2 * active + 2 * u.outputs.len());
+                    if let Some(fd) = &m.feed {
+                        f += 2 * fd.states.len() * u.outputs.len();
+                    }
                 }
                 Kind::Dense(d) => {
                     let n = d.x.len();

@@ -275,3 +275,159 @@ fn bad_configuration_and_inputs_are_reported() {
     assert_eq!(p.state(), before, "a rejected step changes nothing");
     assert!(p.step(&[0.0; 6], -1.0).is_err());
 }
+
+use rijke::lti::eig::eigenvalues;
+use rijke::plant::Propagation;
+use rijke::rig::network;
+
+fn reference(cfg: &PlantConfig) -> PlantConfig {
+    PlantConfig {
+        propagation: Propagation::Reference,
+        ..cfg.clone()
+    }
+}
+
+/// Max |p_fast - p_ref| / max |p_ref| over `steps` steps with the voltages `v(k)`.
+fn fast_vs_reference(
+    fast: &mut Plant,
+    refp: &mut Plant,
+    steps: usize,
+    v: impl Fn(usize) -> [f64; 6],
+) -> (f64, usize) {
+    let (mut err, mut scale, mut saturated) = (0.0f64, 0.0f64, 0);
+    let u_sat = fast.config().u_sat;
+    for k in 0..steps {
+        fast.step(&v(k), H).unwrap();
+        refp.step(&v(k), H).unwrap();
+        for (a, b) in fast.p_mic().iter().zip(refp.p_mic()) {
+            err = err.max((a - b).abs());
+            scale = scale.max(b.abs());
+        }
+        if refp.u_us().iter().any(|u| u.abs() > u_sat) {
+            saturated += 1;
+        }
+    }
+    (err / scale, saturated)
+}
+
+#[test]
+fn fast_propagation_matches_the_reference_in_the_linear_regime() {
+    let cfg = PlantConfig {
+        u_sat: 1e6,
+        noise_rms: 1e-3,
+        ..PlantConfig::default()
+    };
+    let mut fast = Plant::new(cfg.clone()).unwrap();
+    let mut refp = Plant::new(reference(&cfg)).unwrap();
+    assert_eq!(fast.propagation(), Propagation::Fast);
+    assert_eq!(refp.propagation(), Propagation::Reference);
+    let infos = fast.unit_info();
+    let worst = infos
+        .iter()
+        .filter(|u| !u.dense)
+        .map(|u| u.cond)
+        .fold(0.0, f64::max);
+    println!(
+        "units {:?}, worst modal cond(V) {worst:.3e}",
+        fast.component_sizes()
+    );
+    assert!(worst < 1e5, "modal units are well conditioned");
+    let volts = |k: usize| {
+        let t = k as f64 * H;
+        [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]
+            .map(|j| 0.002 * (2.0 * std::f64::consts::PI * 500.0 * t + j).sin())
+    };
+    let (rel, sat) = fast_vs_reference(&mut fast, &mut refp, (1.0 / H) as usize, volts);
+    println!("linear, 1 s with noise and voltages: max |p_fast - p_ref| / max |p_ref| = {rel:.3e}");
+    assert_eq!(sat, 0, "the run stays linear");
+    assert!(rel < 1e-9, "relative deviation {rel:e}");
+}
+
+#[test]
+fn fast_propagation_matches_the_reference_when_saturated() {
+    // Reference into the cos 6 limit cycle, then both continue from the same state.
+    let cfg = PlantConfig::default();
+    let mut refp = Plant::new(reference(&cfg)).unwrap();
+    for _ in 0..(4.0 / H) as usize {
+        refp.step(&[0.0; 6], H).unwrap();
+    }
+    let mut fast = Plant::new(cfg.clone()).unwrap();
+    fast.import(&refp).unwrap();
+    let start = fast
+        .p_mic()
+        .iter()
+        .zip(refp.p_mic())
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    let (rel, sat) = fast_vs_reference(&mut fast, &mut refp, (0.2 / H) as usize, |_| [0.0; 6]);
+    println!(
+        "saturated, 0.2 s from t = 4 s: {sat} saturated steps, import deviation {start:.2e} Pa, \
+         max |p_fast - p_ref| / max |p_ref| = {rel:.3e}"
+    );
+    assert!(sat > 100, "the excess feedback is active");
+    assert!(rel < 1e-7, "relative deviation {rel:e}");
+}
+
+#[test]
+fn asymmetric_rig_uses_the_reference_and_grows_at_its_eigenvalues() {
+    let mut rig = RigParams::hot();
+    rig.tubes[0].lt *= 1.01;
+    assert!(!rig.is_symmetric());
+    let cfg = PlantConfig {
+        rig: rig.clone(),
+        u_sat: 1e6,
+        noise_rms: 1e-3,
+        a0: [0.0; 3],
+        ..PlantConfig::default()
+    };
+    let mut plant = Plant::new(cfg.clone()).unwrap();
+    assert_eq!(plant.propagation(), Propagation::Reference);
+    let net = network::build(&rig, rig.speakers.gain).unwrap();
+    let ev = eigenvalues(&net.ss.a).unwrap();
+    // The growing patterns (a decaying one is swamped by what the asymmetry mixes in).
+    let pats = [Azimuthal::cos(5), Azimuthal::sin(5), Azimuthal::cos(6)];
+    let mut series: Vec<Vec<f64>> = vec![Vec::new(); pats.len()];
+    for k in 0..(6.0 / H) as usize {
+        if k == (0.3 / H) as usize {
+            plant.set_noise_rms(0.0);
+        }
+        plant.step(&[0.0; 6], H).unwrap();
+        if plant.time() >= 2.0 {
+            for (s, &az) in series.iter_mut().zip(&pats) {
+                s.push(modal(&plant, az));
+            }
+        }
+    }
+    // Each pattern grows at the eigenvalues near its frequency (the symmetric rig's): the
+    // asymmetry splits the m = 5 pair, whose patterns then see a mixture of the two.
+    let fam = half_wave_family(&eigen_rows(&RigParams::hot()).unwrap());
+    for (s, az) in series.iter().zip(pats) {
+        let f0 = fam.iter().find(|r| r.m == Some(az.m)).unwrap().freq_hz;
+        let near: Vec<f64> = ev
+            .iter()
+            .filter(|l| l.im > 0.0 && (l.im / (2.0 * std::f64::consts::PI) - f0).abs() < 3.0)
+            .map(|l| l.re)
+            .collect();
+        let fitted = growth_rate(s, H, 1024);
+        println!(
+            "asymmetric {az}: fitted {fitted:.4} 1/s, eigenvalues near {f0:.1} Hz: {near:.4?} 1/s"
+        );
+        let closest = near
+            .iter()
+            .map(|g| (g - fitted).abs())
+            .fold(f64::INFINITY, f64::min);
+        assert!(closest < 0.01, "{az}: fitted {fitted} vs {near:?}");
+    }
+}
+
+#[test]
+fn old_configurations_without_propagation_still_load() {
+    let mut v = serde_json::to_value(PlantConfig::default()).unwrap();
+    v.as_object_mut().unwrap().remove("propagation");
+    let cfg: PlantConfig = serde_json::from_value(v).unwrap();
+    assert_eq!(cfg, PlantConfig::default());
+    // A fast state does not restore into a reference plant.
+    let fast = Plant::new(PlantConfig::default()).unwrap();
+    let mut refp = Plant::new(reference(&PlantConfig::default())).unwrap();
+    assert!(refp.restore(&fast.state()).is_err());
+}

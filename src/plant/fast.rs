@@ -18,6 +18,8 @@
 //! real modes). A unit whose eigenvector matrix is badly conditioned falls back to the dense
 //! matrix exponential.
 
+#![allow(clippy::needless_range_loop)]
+
 use super::exact::{speaker_patterns, symmetry_basis, tube_pattern_columns};
 use crate::lti::c2d::c2d_zoh;
 use crate::lti::connect::{sparse_left, sparse_right};
@@ -224,7 +226,9 @@ impl Modal {
 
     fn set_physical(&mut self, x: &DVector<f64>, xf: &DVector<f64>) {
         for j in 0..self.lam.len() {
-            let q: Complex64 = (0..x.len()).map(|i| self.vinv[(j, i)] * x[i]).sum::<Complex64>()
+            let q: Complex64 = (0..x.len())
+                .map(|i| self.vinv[(j, i)] * x[i])
+                .sum::<Complex64>()
                 - self.feed_term(j, xf);
             self.q_re[j] = q.re;
             self.q_im[j] = if self.lam[j].im == 0.0 { 0.0 } else { q.im };
@@ -498,8 +502,8 @@ impl FastPropagator {
                 specs.push((s, None));
             }
         }
-        let total: usize =
-            feeders.iter().map(|s| s.len()).sum::<usize>() + specs.iter().map(|s| s.0.len()).sum::<usize>();
+        let total: usize = feeders.iter().map(|s| s.len()).sum::<usize>()
+            + specs.iter().map(|s| s.0.len()).sum::<usize>();
         if total > n + n / 2 {
             return Err(format!(
                 "the units overlap too much ({total} states for {n}): not a symmetric rig"
@@ -601,7 +605,11 @@ impl FastPropagator {
         let sv = vecs.clone().svd(false, false).singular_values;
         let smin = sv.iter().fold(f64::INFINITY, |m, &v| m.min(v));
         let smax = sv.iter().fold(0.0f64, |m, &v| m.max(v));
-        let cond = if smin > 0.0 { smax / smin } else { f64::INFINITY };
+        let cond = if smin > 0.0 {
+            smax / smin
+        } else {
+            f64::INFINITY
+        };
         let ac = arr.map(|v| Complex64::new(v, 0.0));
         let lam_d = DMatrix::from_diagonal(&DVector::from_vec(vals.clone()));
         let resid = (&ac * &vecs - &vecs * lam_d).norm() / (arr.norm() * vecs.norm());
@@ -646,7 +654,11 @@ impl FastPropagator {
                 let c_feed = (0..outputs.len())
                     .map(|o| {
                         (0..nf)
-                            .map(|i| (0..m).map(|j| weight[j] * (cv[(o, j)] * ytil[(j, i)]).re).sum())
+                            .map(|i| {
+                                (0..m)
+                                    .map(|j| weight[j] * (cv[(o, j)] * ytil[(j, i)]).re)
+                                    .sum()
+                            })
                             .collect()
                     })
                     .collect();

@@ -339,6 +339,7 @@ impl Reference {
         })
     }
 
+    #[allow(clippy::needless_range_loop)]
     fn prepare(&mut self, noise: &[f64], s: f64, u_us: &mut [f64; N_TUBES]) {
         for (t, &i) in self.idx_n.iter().enumerate() {
             self.u[i] = noise[t];

@@ -48,7 +48,12 @@ fn main() {
         build_ref.as_secs_f64() * 1e3
     );
 
-    let mut fast = Plant::new(fast_cfg.clone()).unwrap();
+    // Timed in the linear regime (no saturation); the saturated regime separately below.
+    let linear = |c: &PlantConfig| PlantConfig {
+        u_sat: 1e6,
+        ..c.clone()
+    };
+    let mut fast = Plant::new(linear(&fast_cfg)).unwrap();
     assert_eq!(fast.propagation(), Propagation::Fast);
     println!("fast units (states / inputs / outputs / real + pairs / cond(V) / residual):");
     for u in fast.unit_info() {
@@ -64,7 +69,7 @@ fn main() {
             if u.dense { " (dense)" } else { "" }
         );
     }
-    let mut reference = Plant::new(ref_cfg).unwrap();
+    let mut reference = Plant::new(linear(&ref_cfg)).unwrap();
     let zero = [0.0; 6];
     let volts = [0.1, -0.2, 0.05, 0.3, -0.1, 0.2];
     // Linear regime (from t = 0), no control voltage.

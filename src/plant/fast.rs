@@ -357,8 +357,8 @@ pub struct FastPropagator {
     u_pat: [f64; N_PIN],
     /// Pattern outputs of the current state (no feedthrough).
     y_pat: [f64; N_POUT],
-    /// Direct feedthrough: (physical output, physical input, value), outputs `[p, u_us]`.
-    feed: Vec<(usize, usize, f64)>,
+    /// Direct feedthrough per physical output `[p, u_us]`: (physical input, value).
+    feed: Vec<Vec<(usize, f64)>>,
     /// Which unit owns pattern output `o` and its row there.
     owner: [(usize, usize); N_POUT],
 }
@@ -428,7 +428,7 @@ impl FastPropagator {
                 }
             }
         }
-        let mut feed = Vec::new();
+        let mut feed = vec![Vec::new(); N_POUT];
         for (o, &oi) in out_idx.iter().enumerate() {
             for (i, &ii) in in_idx.iter().enumerate() {
                 let v = ss.d[(oi, ii)];
@@ -436,7 +436,7 @@ impl FastPropagator {
                     if o >= POUT_U && i >= PIN_D {
                         return Err("u_us has direct feedthrough from the dead-zone input".into());
                     }
-                    feed.push((o, i, v));
+                    feed[o].push((i, v));
                 }
             }
         }
@@ -797,10 +797,8 @@ impl FastPropagator {
         for b in 0..N_TUBES {
             y += self.e_tube[k][b] * self.y_pat[base + b];
         }
-        for &(oo, i, v) in &self.feed {
-            if oo == o {
-                y += v * self.u_phys[i];
-            }
+        for &(i, v) in &self.feed[o] {
+            y += v * self.u_phys[i];
         }
         y
     }

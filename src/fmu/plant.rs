@@ -231,25 +231,42 @@ impl CoSimModel for AnnularRijke {
 
     fn save_state(&self) -> Vec<u8> {
         match &self.plant {
-            Some(p) => serde_json::to_vec(&p.state()).unwrap_or_default(),
+            Some(p) => serde_json::to_vec(&SavedPlant {
+                config: p.config().clone(),
+                state: p.state(),
+            })
+            .unwrap_or_default(),
             None => Vec::new(),
         }
     }
 
+    /// Restores a plant saved by [`save_state`](Self::save_state). The saved configuration
+    /// decides which plant the state belongs to: an instance that has no plant yet (fresh,
+    /// reset) or one built from other parameters gets the saved plant rebuilt first.
     fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
-        match (&mut self.plant, bytes.is_empty()) {
-            (_, true) => {
-                self.plant = None;
+        if bytes.is_empty() {
+            self.plant = None;
+            return Ok(());
+        }
+        let saved: SavedPlant =
+            serde_json::from_slice(bytes).map_err(|e| format!("plant state is malformed: {e}"))?;
+        match &mut self.plant {
+            Some(p) if *p.config() == saved.config => p.restore(&saved.state),
+            _ => {
+                let mut p = Plant::new(saved.config)?;
+                p.restore(&saved.state)?;
+                self.plant = Some(p);
                 Ok(())
             }
-            (Some(p), false) => {
-                let s: PlantState = serde_json::from_slice(bytes)
-                    .map_err(|e| format!("plant state is malformed: {e}"))?;
-                p.restore(&s)
-            }
-            (None, false) => Err("cannot restore a plant state before initialization".into()),
         }
     }
+}
+
+/// The model part of an FMU state: the plant's configuration and its evolving state.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SavedPlant {
+    config: PlantConfig,
+    state: PlantState,
 }
 
 /// Introduction of the plant's `documentation/index.html`.

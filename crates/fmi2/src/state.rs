@@ -62,7 +62,8 @@ pub fn fnv1a128(data: &[u8]) -> u128 {
     h
 }
 
-/// Check that `values` fit the layout (count and types).
+/// Check that `values` fit the layout (count and types) and that every Real is finite (a
+/// restored NaN/Inf would otherwise be handed out by fmi2GetReal or fed to the model).
 pub fn check_values(layout: &Layout, values: &[Value]) -> Result<(), String> {
     if values.len() != layout.scalars.len() {
         return Err(format!(
@@ -80,6 +81,14 @@ pub fn check_values(layout: &Layout, values: &[Value]) -> Result<(), String> {
                 d.element_name(e),
                 d.kind.name()
             ));
+        }
+        if let Value::Real(x) = v {
+            if !x.is_finite() {
+                return Err(format!(
+                    "state value {vr} (variable '{}') is {x}, not finite",
+                    d.element_name(e)
+                ));
+            }
         }
     }
     Ok(())

@@ -174,6 +174,14 @@ impl CoSimModel for ModalLqg {
         _ctx: &Context,
     ) -> Result<StepResult, String> {
         let end = t + h;
+        // The sample clock must sit at (or just before) the step start; a restored state with
+        // a non-finite or far-behind clock would make the loop below run (nearly) forever.
+        let tk0 = self.start + self.next_sample as f64 * SAMPLE_PERIOD;
+        if !tk0.is_finite() || tk0 < t - (1.0 + SAMPLE_TOL) * SAMPLE_PERIOD {
+            return Err(format!(
+                "controller sample clock t_k = {tk0:e} s is inconsistent with the step start {t} s"
+            ));
+        }
         let mut last = None;
         loop {
             let tk = self.start + self.next_sample as f64 * SAMPLE_PERIOD;
@@ -231,7 +239,21 @@ impl CoSimModel for ModalLqg {
                 ctl.last_v[i - np] = x;
             }
         }
-        self.start = f(0);
+        let start = f(0);
+        if !start.is_finite() {
+            return Err(format!(
+                "controller state: start time {start} is not finite"
+            ));
+        }
+        if let Some(x) = ctl
+            .last_p
+            .iter()
+            .chain(&ctl.last_v)
+            .find(|x| !x.is_finite())
+        {
+            return Err(format!("controller state: held value {x} is not finite"));
+        }
+        self.start = start;
         self.next_sample = u64::from_le_bytes(bytes[8..16].try_into().unwrap());
         self.ctl = ctl;
         Ok(())

@@ -22,6 +22,9 @@ pub const DESIGN_FILE: &str = "design.json";
 pub const SAMPLE_PERIOD: f64 = 1.0 / 8192.0;
 /// A sample instant this close (relative to `Ts`) to the end of a step belongs to the next.
 const SAMPLE_TOL: f64 = 1e-6;
+/// Most samples one `doStep` may process (2048 s at 8192 Hz); a longer step is discarded
+/// instead of running for hours (or, for h near f64::MAX, forever).
+pub const MAX_SAMPLES_PER_STEP: f64 = (1u64 << 24) as f64;
 
 rijke_fmi2::variables! {
     /// Variables of the ModalLQG FMU.
@@ -181,6 +184,12 @@ impl CoSimModel for ModalLqg {
             return Err(format!(
                 "controller sample clock t_k = {tk0:e} s is inconsistent with the step start {t} s"
             ));
+        }
+        if h / SAMPLE_PERIOD > MAX_SAMPLES_PER_STEP {
+            return Ok(StepResult::Discard(format!(
+                "communication step {h:e} s spans more than {MAX_SAMPLES_PER_STEP} controller \
+                 samples; use shorter steps"
+            )));
         }
         let mut last = None;
         loop {

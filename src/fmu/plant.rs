@@ -106,6 +106,10 @@ pub fn config(v: &PlantVars) -> PlantConfig {
     }
 }
 
+/// Most internal steps one `doStep` may take (2048 s at 8192 Hz, substeps = 1); a longer
+/// step is discarded instead of running for hours (or, for h near f64::MAX, forever).
+pub const MAX_INTERNAL_STEPS: f64 = (1u64 << 24) as f64;
+
 /// The AnnularRijke model: the plant is built at the end of initialization.
 pub struct AnnularRijke {
     plant: Option<Plant>,
@@ -219,6 +223,13 @@ impl CoSimModel for AnnularRijke {
         _ctx: &Context,
     ) -> Result<StepResult, String> {
         let plant = self.plant.as_mut().ok_or("the plant is not initialized")?;
+        let internal = h / plant.config().internal_dt();
+        if internal > MAX_INTERNAL_STEPS {
+            return Ok(StepResult::Discard(format!(
+                "communication step {h:e} s needs {internal:e} internal steps, more than \
+                 {MAX_INTERNAL_STEPS}; use shorter steps"
+            )));
+        }
         let before = plant.state();
         if let Err(e) = plant.step(&v.v_act, h) {
             // Keep the instance consistent: a failed step leaves the state as it was.

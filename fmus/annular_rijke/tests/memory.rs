@@ -10,12 +10,12 @@ use rijke_fmi2::types::*;
 use std::ptr;
 
 fn grow_kib(before: usize) -> i64 {
-    (rss_pages() as i64 - before as i64) * page_size() as i64 / 1024
+    (rss_pages_trimmed() as i64 - before as i64) * page_size() as i64 / 1024
 }
 
 #[test]
 fn no_growth_of_resident_memory() {
-    let api = api_of(&so_path("AnnularRijke").expect("libAnnularRijke.so"));
+    let api = api_of(&own_so("AnnularRijke"));
     let guid = rijke_fmi2::guid::<AnnularRijke>();
     let cycle = || {
         let f = Fmu::new(api, &guid, None);
@@ -30,7 +30,7 @@ fn no_growth_of_resident_memory() {
     for _ in 0..500 {
         cycle();
     }
-    let before = rss_pages();
+    let before = rss_pages_trimmed();
     let n = 10_000;
     for _ in 0..n {
         cycle();
@@ -56,15 +56,16 @@ fn no_growth_of_resident_memory() {
     for _ in 0..20 {
         full();
     }
-    let before = rss_pages();
+    let before = rss_pages_trimmed();
     let n = 200;
     let t0 = std::time::Instant::now();
     for _ in 0..n {
         full();
     }
+    let raw = (rss_pages() as i64 - before as i64) * page_size() as i64 / 1024;
     let g2 = grow_kib(before);
     println!(
-        "| {n} instantiate/initialize/4 steps/state round trip/reset/free cycles ({:.1} s) | RSS growth {g2} KiB |",
+        "| {n} instantiate/initialize/4 steps/state round trip/reset/free cycles ({:.1} s) | RSS growth {g2} KiB after malloc_trim ({raw} KiB before) |",
         t0.elapsed().as_secs_f64()
     );
     assert!(g2 < 4096, "RSS grew by {g2} KiB over {n} full cycles");

@@ -33,7 +33,7 @@ fn guid() -> String {
 }
 
 fn api() -> Api {
-    api_of(&so_path("AnnularRijke").expect("libAnnularRijke.so not built"))
+    api_of(&own_so("AnnularRijke"))
 }
 
 fn fmu() -> Fmu {
@@ -1676,5 +1676,47 @@ fn pick_state(rng: &mut Rng, states: &[fmi2FMUstate], freed: &[fmi2FMUstate]) ->
         1 => ptr::null_mut(),
         _ if !states.is_empty() => rng.pick(states),
         _ => ptr::null_mut(),
+    }
+}
+
+/// An enormous communication step (legal: no stop time set) must not hang the FMU: it is
+/// discarded (the master may retry with a smaller step), the state is unchanged.
+#[test]
+fn enormous_step_is_discarded() {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let f = fmu();
+        f.init();
+        let (_, t) = run(&f, 0.0, 0, 2);
+        let mut rows = Vec::new();
+        for h in [1e300, f64::MAX, 1e7] {
+            f.rec.clear();
+            let t0 = std::time::Instant::now();
+            let s = f.step(t, h);
+            let msg: Vec<String> = f.rec.take().into_iter().map(|e| e.msg).collect();
+            rows.push(format!(
+                "| DoStep h = {h:e} | {} in {:.3} s | {} |",
+                status_name(s),
+                t0.elapsed().as_secs_f64(),
+                msg.join(" / ")
+            ));
+            assert_eq!(s, DISCARD, "h = {h}");
+            // StepFailed: back to the saved point via Reset is the master's job; here check
+            // that the state is unchanged by terminating, resetting and rerunning.
+            assert_eq!(f.reset(), OK);
+            f.init();
+            let (_, t2) = run(&f, 0.0, 0, 2);
+            assert_eq!(t2, t);
+        }
+        // a long but reasonable step still works
+        let s = f.step(t, 0.5);
+        assert_eq!(s, OK, "{}", f.rec.dump());
+        tx.send(rows).unwrap();
+    });
+    let rows = rx
+        .recv_timeout(std::time::Duration::from_secs(120))
+        .expect("DoStep with an enormous step hangs");
+    for r in rows {
+        println!("{r}");
     }
 }

@@ -262,6 +262,15 @@ pub fn so_path(name: &str) -> Option<PathBuf> {
         .map(|(_, p)| p)
 }
 
+/// The `.so` of the crate whose tests run. Cargo does not build the `cdylib` of a
+/// cdylib-only crate for its integration tests, so it is built (once per process, same
+/// target directory and profile) with `cargo build -p $CARGO_PKG_NAME`.
+pub fn own_so(lib: &str) -> PathBuf {
+    static P: OnceLock<PathBuf> = OnceLock::new();
+    P.get_or_init(|| build_other(env!("CARGO_PKG_NAME"), lib))
+        .clone()
+}
+
 /// Builds another FMU crate of the workspace into this test's target directory (same
 /// profile) and returns its `.so`.
 pub fn build_other(package: &str, lib: &str) -> PathBuf {
@@ -486,6 +495,19 @@ impl Drop for Fmu {
 pub fn rss_pages() -> usize {
     let s = std::fs::read_to_string("/proc/self/statm").unwrap();
     s.split_whitespace().nth(1).unwrap().parse().unwrap()
+}
+
+extern "C" {
+    /// glibc: return free heap memory to the system (so that RSS measures live memory, not
+    /// the allocator's retained free lists).
+    fn malloc_trim(pad: usize) -> c_int;
+}
+
+/// Resident set size in pages after `malloc_trim(0)`.
+pub fn rss_pages_trimmed() -> usize {
+    // SAFETY: plain glibc call without pointers.
+    unsafe { malloc_trim(0) };
+    rss_pages()
 }
 
 pub fn page_size() -> usize {

@@ -17,7 +17,7 @@
 use libloading::Library;
 use rijke_fmi2::types::*;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::ptr;
 
 unsafe extern "C" fn log(
@@ -49,10 +49,9 @@ type LogFn = unsafe extern "C" fn(
     *const c_char,
 );
 
-struct Fmu {
-    _lib: &'static Library,
+struct Fmu<'a> {
     c: fmi2Component,
-    lib: &'static Library,
+    lib: &'a Library,
 }
 
 macro_rules! f {
@@ -68,10 +67,8 @@ type FC = unsafe extern "C" fn(fmi2Component) -> c_int;
 type FR = unsafe extern "C" fn(fmi2Component, *const u32, usize, *mut f64) -> c_int;
 type FW = unsafe extern "C" fn(fmi2Component, *const u32, usize, *const f64) -> c_int;
 
-impl Fmu {
-    fn new(so: &Path, guid: &str, res: Option<String>) -> Fmu {
-        // SAFETY: our own cdylib.
-        let lib: &'static Library = Box::leak(Box::new(unsafe { Library::new(so) }.expect("load")));
+impl<'a> Fmu<'a> {
+    fn new(lib: &'a Library, guid: &str, res: Option<String>) -> Fmu<'a> {
         let cb = fmi2CallbackFunctions {
             // SAFETY: x86_64 SysV, the first vararg arrives as the 6th argument.
             logger: Some(unsafe { std::mem::transmute::<LogFn, fmi2CallbackLogger>(log as LogFn) }),
@@ -93,11 +90,11 @@ impl Fmu {
             fmi2Boolean,
         ) -> fmi2Component;
         let tmp = Fmu {
-            _lib: lib,
             c: ptr::null_mut(),
             lib,
         };
         let inst = f!(tmp, "fmi2Instantiate", FI);
+        drop(tmp); // FreeInstance(NULL): a no-op
         // SAFETY: valid strings and callbacks.
         let c = unsafe {
             inst(
@@ -110,8 +107,8 @@ impl Fmu {
                 1,
             )
         };
-        assert!(!c.is_null(), "instantiate {}", so.display());
-        Fmu { c, ..tmp }
+        assert!(!c.is_null(), "instantiate failed");
+        Fmu { c, lib }
     }
     fn call(&self, name: &str) -> c_int {
         let g = match name {
@@ -194,7 +191,7 @@ impl Fmu {
     }
 }
 
-impl Drop for Fmu {
+impl Drop for Fmu<'_> {
     fn drop(&mut self) {
         type F = unsafe extern "C" fn(fmi2Component);
         // SAFETY: live instance, freed once.
@@ -223,13 +220,20 @@ fn main() {
         args.get(1)
             .expect("usage: short_run RESOURCES_DIR | --write-design DIR"),
     );
+    // SAFETY: our own cdylibs (linked -z nodelete).
+    let (plib, clib) = unsafe {
+        (
+            Library::new(prof.join("libAnnularRijke.so")).expect("libAnnularRijke.so"),
+            Library::new(prof.join("libModalLQG.so")).expect("libModalLQG.so"),
+        )
+    };
     let plant = Fmu::new(
-        &prof.join("libAnnularRijke.so"),
+        &plib,
         &rijke_fmi2::guid::<rijke::fmu::plant::AnnularRijke>(),
         None,
     );
     let ctl = Fmu::new(
-        &prof.join("libModalLQG.so"),
+        &clib,
         &rijke_fmi2::guid::<rijke::fmu::controller::ModalLqg>(),
         Some(format!(
             "file://{}",

@@ -1515,7 +1515,7 @@ fn fuzz(n: usize, seed: u64) -> String {
                     }
                     s
                 }
-                10 | 11 | 12 => {
+                10..=12 => {
                     let s = (a.do_step)(c, tt, h, 0);
                     if s == OK {
                         t = tt + h;

@@ -231,7 +231,7 @@ fn resources_problems() {
 }
 
 /// Item 1 (controller): illegal calls in each reachable state; recovery by Reset.
-/// StepFailed cannot be reached: the controller never discards a step.
+/// StepFailed is reached with the controller's only discard, a step of more than 2^24 samples.
 #[test]
 fn misuse_and_recovery() {
     let f = fmu();
@@ -245,6 +245,7 @@ fn misuse_and_recovery() {
         "Instantiated",
         "InitializationMode",
         "StepComplete",
+        "StepFailed",
         "Terminated",
         "Error",
     ] {
@@ -264,6 +265,13 @@ fn misuse_and_recovery() {
                 f.init();
                 let t = run(&f, 0.0, 0, 2).1;
                 assert_eq!(f.terminate(), OK);
+                t
+            }
+            "StepFailed" => {
+                // the only discard of the controller: a step spanning > 2^24 samples
+                f.init();
+                let t = run(&f, 0.0, 0, 2).1;
+                assert_eq!(f.step(t, 1e7), DISCARD);
                 t
             }
             _ => {

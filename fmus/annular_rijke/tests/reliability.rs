@@ -699,6 +699,7 @@ fn null_pointers_and_bad_references() {
         rows.push("| FreeInstance(NULL) | no-op | |".into());
     }
     // Per-instance argument errors: (what, status, expected, log needles).
+    f.rec.clear();
     let real_vr = vr("p_mic[1]");
     let int_vr = vr("noise_seed");
     let bool_vr = vr("hot");
@@ -1022,22 +1023,32 @@ fn null_pointers_and_bad_references() {
             ),
         ]
     };
+    // The calls ran in order; every non-OK call logs exactly one message, OK calls none:
+    // walk the log in step with the cases, so each message is checked against its own call.
     let log = f.rec.take();
+    let mut entries = log.iter();
     for (what, st, expected, needles) in &cases {
         assert_eq!(st, expected, "{what}: got {}", status_name(*st));
-        let hit = log
-            .iter()
-            .find(|e| !needles.is_empty() && needles.iter().all(|n| e.msg.contains(n)));
-        if !needles.is_empty() {
-            assert!(hit.is_some(), "{what}: no log with {needles:?}: {log:#?}");
+        let own = if *st == OK { None } else { entries.next() };
+        if *st != OK {
+            let e = own.unwrap_or_else(|| panic!("{what}: no log message"));
+            assert!(
+                needles.iter().all(|n| e.msg.contains(n)),
+                "{what}: message {:?} lacks {needles:?}",
+                e.msg
+            );
         }
         rows.push(format!(
             "| {what} | {} | {} |",
             status_name(*st),
-            hit.map(|e| e.msg.chars().take(100).collect::<String>())
+            own.map(|e| e.msg.chars().take(110).collect::<String>())
                 .unwrap_or_default()
         ));
     }
+    assert!(
+        entries.next().is_none(),
+        "unexpected extra log messages: {log:#?}"
+    );
     // The instance stayed in StepComplete, its state untouched: the run continues exactly.
     let (bits, _) = run(&f, t, 2, 3);
     assert_eq!(bits, reference(5)[2 * 15..].to_vec());

@@ -94,7 +94,8 @@ impl<'a> Fmu<'a> {
             lib,
         };
         let inst = f!(tmp, "fmi2Instantiate", FI);
-        drop(tmp); // FreeInstance(NULL): a no-op
+        // dropping it calls FreeInstance(NULL): a no-op
+        drop(tmp);
         // SAFETY: valid strings and callbacks.
         let c = unsafe {
             inst(

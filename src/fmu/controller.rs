@@ -22,6 +22,9 @@ pub const DESIGN_FILE: &str = "design.json";
 pub const SAMPLE_PERIOD: f64 = 1.0 / 8192.0;
 /// A sample instant this close (relative to `Ts`) to the end of a step belongs to the next.
 const SAMPLE_TOL: f64 = 1e-6;
+/// Most samples one `doStep` may process (2048 s at 8192 Hz); a longer step is discarded
+/// instead of running for hours (or, for h near f64::MAX, forever).
+pub const MAX_SAMPLES_PER_STEP: f64 = (1u64 << 24) as f64;
 
 rijke_fmi2::variables! {
     /// Variables of the ModalLQG FMU.
@@ -174,6 +177,20 @@ impl CoSimModel for ModalLqg {
         _ctx: &Context,
     ) -> Result<StepResult, String> {
         let end = t + h;
+        // The sample clock must sit at (or just before) the step start; a restored state with
+        // a non-finite or far-behind clock would make the loop below run (nearly) forever.
+        let tk0 = self.start + self.next_sample as f64 * SAMPLE_PERIOD;
+        if !tk0.is_finite() || tk0 < t - (1.0 + SAMPLE_TOL) * SAMPLE_PERIOD {
+            return Err(format!(
+                "controller sample clock t_k = {tk0:e} s is inconsistent with the step start {t} s"
+            ));
+        }
+        if h / SAMPLE_PERIOD > MAX_SAMPLES_PER_STEP {
+            return Ok(StepResult::Discard(format!(
+                "communication step {h:e} s spans more than {MAX_SAMPLES_PER_STEP} controller \
+                 samples; use shorter steps"
+            )));
+        }
         let mut last = None;
         loop {
             let tk = self.start + self.next_sample as f64 * SAMPLE_PERIOD;
@@ -231,7 +248,21 @@ impl CoSimModel for ModalLqg {
                 ctl.last_v[i - np] = x;
             }
         }
-        self.start = f(0);
+        let start = f(0);
+        if !start.is_finite() {
+            return Err(format!(
+                "controller state: start time {start} is not finite"
+            ));
+        }
+        if let Some(x) = ctl
+            .last_p
+            .iter()
+            .chain(&ctl.last_v)
+            .find(|x| !x.is_finite())
+        {
+            return Err(format!("controller state: held value {x} is not finite"));
+        }
+        self.start = start;
         self.next_sample = u64::from_le_bytes(bytes[8..16].try_into().unwrap());
         self.ctl = ctl;
         Ok(())

@@ -106,6 +106,10 @@ pub fn config(v: &PlantVars) -> PlantConfig {
     }
 }
 
+/// Most internal steps one `doStep` may take (2048 s at 8192 Hz, substeps = 1); a longer
+/// step is discarded instead of running for hours (or, for h near f64::MAX, forever).
+pub const MAX_INTERNAL_STEPS: f64 = (1u64 << 24) as f64;
+
 /// The AnnularRijke model: the plant is built at the end of initialization.
 pub struct AnnularRijke {
     plant: Option<Plant>,
@@ -219,6 +223,13 @@ impl CoSimModel for AnnularRijke {
         _ctx: &Context,
     ) -> Result<StepResult, String> {
         let plant = self.plant.as_mut().ok_or("the plant is not initialized")?;
+        let internal = h / plant.config().internal_dt();
+        if internal > MAX_INTERNAL_STEPS {
+            return Ok(StepResult::Discard(format!(
+                "communication step {h:e} s needs {internal:e} internal steps, more than \
+                 {MAX_INTERNAL_STEPS}; use shorter steps"
+            )));
+        }
         let before = plant.state();
         if let Err(e) = plant.step(&v.v_act, h) {
             // Keep the instance consistent: a failed step leaves the state as it was.
@@ -231,25 +242,42 @@ impl CoSimModel for AnnularRijke {
 
     fn save_state(&self) -> Vec<u8> {
         match &self.plant {
-            Some(p) => serde_json::to_vec(&p.state()).unwrap_or_default(),
+            Some(p) => serde_json::to_vec(&SavedPlant {
+                config: p.config().clone(),
+                state: p.state(),
+            })
+            .unwrap_or_default(),
             None => Vec::new(),
         }
     }
 
+    /// Restores a plant saved by [`save_state`](Self::save_state). The saved configuration
+    /// decides which plant the state belongs to: an instance that has no plant yet (fresh,
+    /// reset) or one built from other parameters gets the saved plant rebuilt first.
     fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
-        match (&mut self.plant, bytes.is_empty()) {
-            (_, true) => {
-                self.plant = None;
+        if bytes.is_empty() {
+            self.plant = None;
+            return Ok(());
+        }
+        let saved: SavedPlant =
+            serde_json::from_slice(bytes).map_err(|e| format!("plant state is malformed: {e}"))?;
+        match &mut self.plant {
+            Some(p) if *p.config() == saved.config => p.restore(&saved.state),
+            _ => {
+                let mut p = Plant::new(saved.config)?;
+                p.restore(&saved.state)?;
+                self.plant = Some(p);
                 Ok(())
             }
-            (Some(p), false) => {
-                let s: PlantState = serde_json::from_slice(bytes)
-                    .map_err(|e| format!("plant state is malformed: {e}"))?;
-                p.restore(&s)
-            }
-            (None, false) => Err("cannot restore a plant state before initialization".into()),
         }
     }
+}
+
+/// The model part of an FMU state: the plant's configuration and its evolving state.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SavedPlant {
+    config: PlantConfig,
+    state: PlantState,
 }
 
 /// Introduction of the plant's `documentation/index.html`.

@@ -42,7 +42,10 @@ fn py(script: &str, args: &[&str]) -> Option<String> {
         eprintln!("python failed: {}", String::from_utf8_lossy(&out.stderr));
         return None;
     }
-    String::from_utf8_lossy(&out.stdout).lines().last().map(|s| s.to_string())
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .last()
+        .map(|s| s.to_string())
 }
 
 fn write_f64(path: &Path, m: &nalgebra::DMatrix<f64>) {
@@ -56,7 +59,11 @@ fn write_f64(path: &Path, m: &nalgebra::DMatrix<f64>) {
 
 fn rss_kib() -> f64 {
     let s = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
-    let pages: f64 = s.split_whitespace().nth(1).and_then(|x| x.parse().ok()).unwrap_or(0.0);
+    let pages: f64 = s
+        .split_whitespace()
+        .nth(1)
+        .and_then(|x| x.parse().ok())
+        .unwrap_or(0.0);
     pages * 4.0
 }
 
@@ -78,7 +85,15 @@ fn main() {
     let (pf, cf) = (open(&plant_fmu), open(&ctrl_fmu));
     let init = |f: &std::sync::Arc<Fmu>| {
         let t = Instant::now();
-        let mut i = f.instantiate("bench", InstanceOptions { logging_on: false, sink: None }).unwrap();
+        let mut i = f
+            .instantiate(
+                "bench",
+                InstanceOptions {
+                    logging_on: false,
+                    sink: None,
+                },
+            )
+            .unwrap();
         i.setup_experiment(None, 0.0, None).unwrap();
         i.enter_initialization_mode().unwrap();
         i.exit_initialization_mode().unwrap();
@@ -86,15 +101,27 @@ fn main() {
     };
     let (mut plant, t_plant) = init(&pf);
     let (_ctrl, t_ctrl) = init(&cf);
-    row("AnnularRijke instantiate + initialize", format!("{:.1} ms", t_plant * 1e3), String::new());
-    row("ModalLQG instantiate + initialize", format!("{:.1} ms", t_ctrl * 1e3), String::new());
+    row(
+        "AnnularRijke instantiate + initialize",
+        format!("{:.1} ms", t_plant * 1e3),
+        String::new(),
+    );
+    row(
+        "ModalLQG instantiate + initialize",
+        format!("{:.1} ms", t_ctrl * 1e3),
+        String::new(),
+    );
     let n = 8192;
     let t = Instant::now();
     for k in 0..n {
         plant.do_step(k as f64 * STEP, STEP).unwrap();
     }
     let us_step = t.elapsed().as_secs_f64() / n as f64 * 1e6;
-    row("AnnularRijke doStep, h = 1/8192 s (1 s, saturating)", format!("{us_step:.2} us"), String::new());
+    row(
+        "AnnularRijke doStep, h = 1/8192 s (1 s, saturating)",
+        format!("{us_step:.2} us"),
+        String::new(),
+    );
     let lib = Plant::new(PlantConfig::default()).unwrap();
     let flops = lib.flops_per_step(false, true).unwrap_or(0);
     row(
@@ -111,7 +138,11 @@ fn main() {
     }
     let per = (rss_kib() - before) / 8.0;
     drop(keep);
-    row("memory per initialized plant instance (RSS)", format!("{:.0} kB", per), String::new());
+    row(
+        "memory per initialized plant instance (RSS)",
+        format!("{:.0} kB", per),
+        String::new(),
+    );
 
     // 3. Closed loop through the project's master, the 15 s scenario.
     let sc = Scenario::simulation();
@@ -119,21 +150,37 @@ fn main() {
     through_master::run(&sc, &plant_fmu, &ctrl_fmu, None).unwrap();
     let wall = t.elapsed().as_secs_f64();
     let rtf = 15.0 / wall;
-    row("closed loop through rijke::master (15 s)", format!("{wall:.2} s wall"), format!("{rtf:.1}x real time"));
+    row(
+        "closed loop through rijke::master (15 s)",
+        format!("{wall:.2} s wall"),
+        format!("{rtf:.1}x real time"),
+    );
 
     // 4. The same closed loop stepped by fmpy.
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/fmpy_closed_loop.py");
     let t = Instant::now();
-    let ok = Command::new(python()).arg(script).arg(&fmu_dir).output().map(|o| o.status.success());
+    let ok = Command::new(python())
+        .arg(script)
+        .arg(&fmu_dir)
+        .output()
+        .map(|o| o.status.success());
     let fmpy_wall = t.elapsed().as_secs_f64();
     if ok.unwrap_or(false) {
         row(
             "closed loop stepped by fmpy (15 s, Python master)",
             format!("{fmpy_wall:.2} s wall"),
-            format!("{:.1}x rt; ours {:.1}x faster", 15.0 / fmpy_wall, fmpy_wall / wall),
+            format!(
+                "{:.1}x rt; ours {:.1}x faster",
+                15.0 / fmpy_wall,
+                fmpy_wall / wall
+            ),
         );
     } else {
-        row("closed loop stepped by fmpy", "unavailable".into(), String::new());
+        row(
+            "closed loop stepped by fmpy",
+            "unavailable".into(),
+            String::new(),
+        );
     }
 
     // 5. The linear part by scipy.signal.dlsim and a numpy loop, same discrete system.
@@ -159,22 +206,47 @@ fn main() {
          print(t1, t2)"
     );
     // Our linear step on the same horizon (the fast plant, saturation out of reach).
-    let mut lin_plant = Plant::new(PlantConfig { u_sat: 1e6, a0: [0.0; 3], noise_rms: 1e-3, ..PlantConfig::default() }).unwrap();
+    let mut lin_plant = Plant::new(PlantConfig {
+        u_sat: 1e6,
+        a0: [0.0; 3],
+        noise_rms: 1e-3,
+        ..PlantConfig::default()
+    })
+    .unwrap();
     let t = Instant::now();
     for _ in 0..steps {
         lin_plant.step(&[1e-3; 6], STEP).unwrap();
     }
     let ours = t.elapsed().as_secs_f64();
-    row("linear 976-state plant, 8192 steps (rijke fast path)", format!("{:.1} ms", ours * 1e3), String::new());
+    row(
+        "linear 976-state plant, 8192 steps (rijke fast path)",
+        format!("{:.1} ms", ours * 1e3),
+        String::new(),
+    );
     match py(&lin, &[dir.to_str().unwrap()]) {
         Some(line) => {
-            let v: Vec<f64> = line.split_whitespace().filter_map(|x| x.parse().ok()).collect();
+            let v: Vec<f64> = line
+                .split_whitespace()
+                .filter_map(|x| x.parse().ok())
+                .collect();
             if v.len() == 2 {
-                row("  scipy.signal.dlsim, same discrete system", format!("{:.1} ms", v[0] * 1e3), format!("ours {:.0}x faster", v[0] / ours));
-                row("  numpy loop x = Phi x + Gamma u", format!("{:.1} ms", v[1] * 1e3), format!("ours {:.0}x faster", v[1] / ours));
+                row(
+                    "  scipy.signal.dlsim, same discrete system",
+                    format!("{:.1} ms", v[0] * 1e3),
+                    format!("ours {:.0}x faster", v[0] / ours),
+                );
+                row(
+                    "  numpy loop x = Phi x + Gamma u",
+                    format!("{:.1} ms", v[1] * 1e3),
+                    format!("ours {:.0}x faster", v[1] / ours),
+                );
             }
         }
-        None => row("  scipy / numpy baselines", "unavailable".into(), String::new()),
+        None => row(
+            "  scipy / numpy baselines",
+            "unavailable".into(),
+            String::new(),
+        ),
     }
 
     // 6. Eigenvalues vs numpy.
@@ -190,22 +262,45 @@ fn main() {
          ts = []\nfor _ in range(3):\n    t = time.perf_counter(); np.linalg.eigvals(A); ts.append(time.perf_counter() - t)\nprint(sorted(ts)[1])"
     );
     let t_np = py(&eig, &[dir.to_str().unwrap()]).and_then(|s| s.parse::<f64>().ok());
-    let ratio = |t: f64| t_np.map(|n| format!("{:.1}x numpy", n / t)).unwrap_or_default();
-    row("976 eigenvalues via the symmetry blocks", format!("{:.1} ms", t_blocks * 1e3), ratio(t_blocks));
-    row("976 eigenvalues of the full matrix (faer)", format!("{:.1} ms", t_full * 1e3), ratio(t_full));
+    let ratio = |t: f64| {
+        t_np.map(|n| format!("{:.1}x numpy", n / t))
+            .unwrap_or_default()
+    };
+    row(
+        "976 eigenvalues via the symmetry blocks",
+        format!("{:.1} ms", t_blocks * 1e3),
+        ratio(t_blocks),
+    );
+    row(
+        "976 eigenvalues of the full matrix (faer)",
+        format!("{:.1} ms", t_full * 1e3),
+        ratio(t_full),
+    );
     if let Some(n) = t_np {
-        row("numpy.linalg.eigvals, same matrix", format!("{:.1} ms", n * 1e3), "1.0x".into());
+        row(
+            "numpy.linalg.eigvals, same matrix",
+            format!("{:.1} ms", n * 1e3),
+            "1.0x".into(),
+        );
     }
     std::fs::remove_dir_all(&dir).ok();
 
     // 7. Design pipeline, and the asymmetric rig's plant.
     let t = Instant::now();
     design(&p).unwrap();
-    row("design pipeline (model -> 3 discrete controllers)", format!("{:.0} ms", t.elapsed().as_secs_f64() * 1e3), String::new());
+    row(
+        "design pipeline (model -> 3 discrete controllers)",
+        format!("{:.0} ms", t.elapsed().as_secs_f64() * 1e3),
+        String::new(),
+    );
     let mut asym = RigParams::hot();
     asym.tubes[0].lt *= 1.01;
     let t = Instant::now();
-    let mut ap = Plant::new(PlantConfig { rig: asym, ..PlantConfig::default() }).unwrap();
+    let mut ap = Plant::new(PlantConfig {
+        rig: asym,
+        ..PlantConfig::default()
+    })
+    .unwrap();
     let build = t.elapsed().as_secs_f64();
     let t = Instant::now();
     for _ in 0..1024 {
@@ -215,6 +310,10 @@ fn main() {
     row(
         "asymmetric rig (tube 1 Lt +1 %): plant step (exact, dense)",
         format!("{us_asym:.1} us"),
-        format!("build {:.0} ms; {:.1}x symmetric", build * 1e3, us_asym / us_step),
+        format!(
+            "build {:.0} ms; {:.1}x symmetric",
+            build * 1e3,
+            us_asym / us_step
+        ),
     );
 }

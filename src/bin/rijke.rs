@@ -307,7 +307,7 @@ fn simulate(args: SimulateArgs) -> Result<()> {
         );
         let t0 = std::time::Instant::now();
         let mut tick = |p: rijke::master::Progress| {
-            if p.step % 1024 == 0 {
+            if p.step.is_multiple_of(1024) {
                 pb.set_position(p.step as u64);
             }
         };

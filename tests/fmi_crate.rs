@@ -1,0 +1,128 @@
+//! The two packaged FMUs through an independent importer, the `fmi` crate (crates.io), with
+//! a minimal fixed-step master written here: the paper's scenario reproduces the in-process
+//! run bit for bit, as it does through the project's own master (tests/cosim.rs).
+//!
+//! Off by default (fmi-sys runs bindgen, which needs libclang):
+//! `cargo test --release --features fmi-import --test fmi_crate`.
+#![cfg(feature = "fmi-import")]
+
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::traits::FmiImport;
+use rijke::control::design::design;
+use rijke::experiment::scenario::{run_in_process, Scenario};
+use rijke::rig::RigParams;
+
+const H: f64 = 1.0 / 8192.0;
+const MODES: [&str; 3] = ["m5c", "m5s", "m6c"];
+
+/// Value references of `names` in the FMU's parsed model description.
+fn vrs<S: AsRef<str>>(import: &Fmi2Import, names: &[S]) -> Vec<u32> {
+    let md = import.model_description();
+    names
+        .iter()
+        .map(|n| {
+            md.model_variable_by_name(n.as_ref())
+                .unwrap_or_else(|e| panic!("{}: {e:?}", n.as_ref()))
+                .value_reference
+        })
+        .collect()
+}
+
+fn indexed(base: &str, n: usize) -> Vec<String> {
+    (1..=n).map(|i| format!("{base}[{i}]")).collect()
+}
+
+/// Instantiates (logging off: no categories are ever passed to the FMU), sets `reals` and
+/// `booleans`, and initialises at t = 0.
+fn start(
+    import: &Fmi2Import,
+    name: &str,
+    reals: &[(&str, f64)],
+    booleans: &[(&str, bool)],
+    stop: f64,
+) -> InstanceCS {
+    let mut i = import.instantiate_cs(name, false, false).unwrap();
+    for (var, v) in reals {
+        Common::set_real(&mut i, &vrs(import, &[var]), &[*v]).unwrap();
+    }
+    for (var, v) in booleans {
+        Common::set_boolean(&mut i, &vrs(import, &[var]), &[*v as i32]).unwrap();
+    }
+    Common::setup_experiment(&mut i, None, 0.0, Some(stop)).unwrap();
+    Common::enter_initialization_mode(&mut i).unwrap();
+    Common::exit_initialization_mode(&mut i).unwrap();
+    i
+}
+
+#[test]
+fn fmi_crate_run_of_the_fmus_equals_the_in_process_run() {
+    let dir = rijke::fmu::package::target_dir().join("fmu-test-fmi");
+    let files = rijke::fmu::package_all(&dir).expect("packaging the FMUs");
+    let t_on = [0.6, 1.0, 0.2];
+    let stop = 1.5;
+
+    // The imports own the unpacked FMUs (binaries/, resources/): they outlive the instances.
+    let plant_fmu: Fmi2Import = fmi::import::from_path(&files[0]).unwrap();
+    let ctl_fmu: Fmi2Import = fmi::import::from_path(&files[1]).unwrap();
+
+    let enable: Vec<String> = MODES.iter().map(|m| format!("enable_{m}")).collect();
+    let ton: Vec<String> = MODES.iter().map(|m| format!("t_on_{m}")).collect();
+    let booleans: Vec<(&str, bool)> = enable.iter().map(|s| (s.as_str(), true)).collect();
+    let reals: Vec<(&str, f64)> = ton.iter().map(|s| s.as_str()).zip(t_on).collect();
+
+    let mut plant = start(&plant_fmu, "plant", &[], &[], stop);
+    let mut ctl = start(&ctl_fmu, "controller", &reals, &booleans, stop);
+
+    let p_out = vrs(&plant_fmu, &indexed("p_mic", 12));
+    let p_in = vrs(&ctl_fmu, &indexed("p_mic", 12));
+    let v_out = vrs(&ctl_fmu, &indexed("v_act", 6));
+    let v_in = vrs(&plant_fmu, &indexed("v_act", 6));
+    let rec = vrs(&plant_fmu, &["p_mic[3]", "p_m5c", "p_m5s", "p_m6c"]);
+
+    let n = (stop / H).round() as usize;
+    let (mut t_rec, mut p3, mut modal) = (Vec::new(), Vec::new(), [vec![], vec![], vec![]]);
+    let (mut p, mut v, mut r) = ([0.0; 12], [0.0; 6], [0.0; 4]);
+    for k in 0..n {
+        let t = k as f64 * H;
+        Common::get_real(&mut plant, &rec, &mut r).unwrap();
+        t_rec.push(t);
+        p3.push(r[0]);
+        for i in 0..3 {
+            modal[i].push(r[1 + i]);
+        }
+        Common::get_real(&mut plant, &p_out, &mut p).unwrap();
+        Common::set_real(&mut ctl, &p_in, &p).unwrap();
+        Common::get_real(&mut ctl, &v_out, &mut v).unwrap();
+        Common::set_real(&mut plant, &v_in, &v).unwrap();
+        plant.do_step(t, H, true).unwrap();
+        ctl.do_step(t, H, true).unwrap();
+    }
+    Common::terminate(&mut plant).unwrap();
+    Common::terminate(&mut ctl).unwrap();
+    drop((plant, ctl));
+
+    let sc = Scenario {
+        t_on: t_on.map(Some),
+        stop,
+        ..Scenario::simulation()
+    };
+    let b = run_in_process(&sc, &design(&RigParams::hot()).unwrap()).unwrap();
+    assert_eq!(t_rec, b.t);
+    for k in 0..n {
+        assert_eq!(
+            p3[k].to_bits(),
+            b.p3[k].to_bits(),
+            "p_mic[3] at t = {}",
+            t_rec[k]
+        );
+        for (i, (a, b)) in modal.iter().zip(&b.modal).enumerate() {
+            assert_eq!(
+                a[k].to_bits(),
+                b[k].to_bits(),
+                "mode {i} at t = {}",
+                t_rec[k]
+            );
+        }
+    }
+}

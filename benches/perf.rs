@@ -100,7 +100,7 @@ fn main() {
         (i, t.elapsed().as_secs_f64())
     };
     let (mut plant, t_plant) = init(&pf);
-    let (_ctrl, t_ctrl) = init(&cf);
+    let (mut ctrl, t_ctrl) = init(&cf);
     row(
         "AnnularRijke instantiate + initialize",
         format!("{:.1} ms", t_plant * 1e3),
@@ -122,7 +122,27 @@ fn main() {
         format!("{us_step:.2} us"),
         String::new(),
     );
-    let lib = Plant::new(PlantConfig::default()).unwrap();
+    let t = Instant::now();
+    for k in 0..n {
+        ctrl.do_step(k as f64 * STEP, STEP).unwrap();
+    }
+    let us_ctrl = t.elapsed().as_secs_f64() / n as f64 * 1e6;
+    row(
+        "ModalLQG doStep, h = 1/8192 s (all three active)",
+        format!("{us_ctrl:.2} us"),
+        String::new(),
+    );
+    let mut lib = Plant::new(PlantConfig::default()).unwrap();
+    let t = Instant::now();
+    for _ in 0..n {
+        lib.step(&[0.0; 6], STEP).unwrap();
+    }
+    let us_lib = t.elapsed().as_secs_f64() / n as f64 * 1e6;
+    row(
+        "  library Plant::step, same run (no FMI layer)",
+        format!("{us_lib:.2} us"),
+        format!("layer overhead {:.2} us", us_step - us_lib),
+    );
     let flops = lib.flops_per_step(false, true).unwrap_or(0);
     row(
         "  minimum flops per step of the formulation",

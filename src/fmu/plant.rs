@@ -113,6 +113,8 @@ pub const MAX_INTERNAL_STEPS: f64 = (1u64 << 24) as f64;
 /// The AnnularRijke model: the plant is built at the end of initialization.
 pub struct AnnularRijke {
     plant: Option<Plant>,
+    /// The state before the current step (reused buffer, so stepping does not allocate).
+    snapshot: Option<PlantState>,
 }
 
 const MODEL_UNITS: &[UnitDef] = &[
@@ -157,7 +159,10 @@ impl CoSimModel for AnnularRijke {
     };
 
     fn instantiate(_ctx: &Context) -> Result<Self, String> {
-        Ok(AnnularRijke { plant: None })
+        Ok(AnnularRijke {
+            plant: None,
+            snapshot: None,
+        })
     }
 
     fn validate(v: &PlantVars) -> Result<(), String> {
@@ -230,10 +235,16 @@ impl CoSimModel for AnnularRijke {
                  {MAX_INTERNAL_STEPS}; use shorter steps"
             )));
         }
-        let before = plant.state();
+        let before = match self.snapshot.as_mut() {
+            Some(s) => {
+                plant.save_into(s);
+                s
+            }
+            None => self.snapshot.insert(plant.state()),
+        };
         if let Err(e) = plant.step(&v.v_act, h) {
             // Keep the instance consistent: a failed step leaves the state as it was.
-            plant.restore(&before)?;
+            plant.restore(before)?;
             return Ok(StepResult::Discard(e));
         }
         Self::write_outputs(plant, v);

@@ -861,6 +861,13 @@ impl FastPropagator {
     /// The state as a flat vector (modal coordinates as re, im pairs; dense units as is).
     pub fn state(&self) -> Vec<f64> {
         let mut s = Vec::with_capacity(self.state_len());
+        self.state_into(&mut s);
+        s
+    }
+
+    /// Writes the state into `s`, reusing its allocation (for per-step snapshots).
+    pub fn state_into(&self, s: &mut Vec<f64>) {
+        s.clear();
         for u in &self.units {
             match &u.kind {
                 Kind::Modal(m) => {
@@ -872,7 +879,6 @@ impl FastPropagator {
                 Kind::Dense(d) => s.extend(d.x.iter()),
             }
         }
-        s
     }
 
     /// Whether every state is finite.

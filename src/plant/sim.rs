@@ -167,6 +167,7 @@ impl Plant {
         let p = DVector::from_row_slice(&self.p_mic);
         [0, 1, 2].map(|i| self.e_modal[i].dot(&p))
     }
+
     /// Sizes of the independently propagated components (units of the fast propagation).
     pub fn component_sizes(&self) -> Vec<usize> {
         match &self.engine {
@@ -264,6 +265,20 @@ impl Plant {
     }
 
     /// A snapshot of everything that evolves.
+    /// Like [`state`](Self::state), into an existing snapshot without reallocating its
+    /// state vector (the FMU takes one before every step to roll back a failed one).
+    pub fn save_into(&self, out: &mut PlantState) {
+        out.time = self.time;
+        match &self.engine {
+            Engine::Reference(r) => {
+                out.z.clear();
+                out.z.extend(r.z.iter());
+            }
+            Engine::Fast(f) => f.state_into(&mut out.z),
+        }
+        out.noise.clone_from(&self.noise);
+    }
+
     pub fn state(&self) -> PlantState {
         PlantState {
             time: self.time,

@@ -2,6 +2,7 @@
 //! resident memory. One test per binary so that no other test allocates meanwhile.
 #![cfg(all(target_os = "linux", target_arch = "x86_64"))]
 
+#[path = "../../abi_common/mod.rs"]
 mod common;
 
 use common::*;

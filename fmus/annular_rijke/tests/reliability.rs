@@ -6,6 +6,7 @@
 //! outcomes are printed with `-- --nocapture`.
 #![cfg(all(target_os = "linux", target_arch = "x86_64"))]
 
+#[path = "../../abi_common/mod.rs"]
 mod common;
 
 use common::*;

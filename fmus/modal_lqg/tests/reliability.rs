@@ -4,6 +4,7 @@
 //! `cargo test --release -p modal-lqg-fmu -- --nocapture` prints the tables of outcomes.
 #![cfg(all(target_os = "linux", target_arch = "x86_64"))]
 
+#[path = "../../abi_common/mod.rs"]
 mod common;
 
 use common::*;

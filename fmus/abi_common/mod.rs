@@ -1,5 +1,5 @@
-//! Shared C-ABI harness of the reliability tests (identical copy in `fmus/annular_rijke/tests`
-//! and `fmus/modal_lqg/tests`): loads an FMU's `.so` with libloading and calls it exactly as
+//! Shared C-ABI harness of the reliability tests of both FMU crates (included with
+//! `#[path = "../../abi_common/mod.rs"]` from their `tests/`): loads an FMU's `.so` with libloading and calls it exactly as
 //! a master does. Every FMI function is declared returning `c_int` (not the Rust enum), so
 //! that an out-of-range status would be observed instead of being undefined behaviour.
 //!

@@ -276,6 +276,64 @@ fn bad_configuration_and_inputs_are_reported() {
     assert!(p.step(&[0.0; 6], -1.0).is_err());
 }
 
+/// A step whose state overflows fails and leaves the plant exactly as before (time, noise,
+/// state, outputs, held voltages), whether it is one internal step (undone in place), several
+/// internal steps (restored from a snapshot) or the reference propagation.
+#[test]
+fn a_failed_step_leaves_the_plant_unchanged() {
+    for (propagation, h) in [
+        (Propagation::Fast, H),
+        (Propagation::Fast, 3.0 * H),
+        (Propagation::Fast, 1.5 * H),
+        (Propagation::Reference, H),
+    ] {
+        let mut p = Plant::new(PlantConfig {
+            propagation,
+            noise_rms: 0.01,
+            ..PlantConfig::default()
+        })
+        .unwrap();
+        let v1 = [0.1, -0.2, 0.3, 0.0, 0.05, -0.1];
+        for _ in 0..10 {
+            p.step(&v1, H).unwrap();
+        }
+        // Finite but so large that the next step overflows.
+        let mut huge = p.state();
+        huge.z.iter_mut().for_each(|z| *z = 1e307);
+        p.restore(&huge).unwrap();
+        // Bits, so that NaN outputs (of overflowing sums) compare equal to themselves.
+        let bits = |p: &Plant| {
+            let b = |x: &[f64; 12]| x.map(f64::to_bits);
+            (p.state(), b(p.p_mic()), b(p.u_us()), p.time())
+        };
+        let before = bits(&p);
+        let err = p.step(&[1.0; 6], h).unwrap_err();
+        assert!(err.contains("not be finite"), "{err}");
+        let after = bits(&p);
+        assert_eq!(
+            after, before,
+            "{propagation:?}, h = {h}: the failed step changed the plant"
+        );
+        // Back to a normal state: it continues like a plant that never failed.
+        let mut normal = Plant::new(PlantConfig {
+            propagation,
+            noise_rms: 0.01,
+            ..PlantConfig::default()
+        })
+        .unwrap();
+        for _ in 0..10 {
+            normal.step(&v1, H).unwrap();
+        }
+        p.restore(&normal.state()).unwrap();
+        for _ in 0..5 {
+            p.step(&v1, h).unwrap();
+            normal.step(&v1, h).unwrap();
+        }
+        assert_eq!(p.state(), normal.state(), "{propagation:?}, h = {h}");
+        assert_eq!(p.p_mic(), normal.p_mic());
+    }
+}
+
 use rijke::lti::eig::eigenvalues;
 use rijke::plant::Propagation;
 use rijke::rig::network;

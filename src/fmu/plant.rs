@@ -113,8 +113,6 @@ pub const MAX_INTERNAL_STEPS: f64 = (1u64 << 24) as f64;
 /// The AnnularRijke model: the plant is built at the end of initialization.
 pub struct AnnularRijke {
     plant: Option<Plant>,
-    /// The state before the current step (reused buffer, so stepping does not allocate).
-    snapshot: Option<PlantState>,
 }
 
 const MODEL_UNITS: &[UnitDef] = &[
@@ -159,10 +157,7 @@ impl CoSimModel for AnnularRijke {
     };
 
     fn instantiate(_ctx: &Context) -> Result<Self, String> {
-        Ok(AnnularRijke {
-            plant: None,
-            snapshot: None,
-        })
+        Ok(AnnularRijke { plant: None })
     }
 
     fn validate(v: &PlantVars) -> Result<(), String> {
@@ -235,16 +230,8 @@ impl CoSimModel for AnnularRijke {
                  {MAX_INTERNAL_STEPS}; use shorter steps"
             )));
         }
-        let before = match self.snapshot.as_mut() {
-            Some(s) => {
-                plant.save_into(s);
-                s
-            }
-            None => self.snapshot.insert(plant.state()),
-        };
+        // A failed step leaves the plant as it was (Plant::step is atomic).
         if let Err(e) = plant.step(&v.v_act, h) {
-            // Keep the instance consistent: a failed step leaves the state as it was.
-            plant.restore(before)?;
             return Ok(StepResult::Discard(e));
         }
         Self::write_outputs(plant, v);

@@ -21,6 +21,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::exact::{speaker_patterns, symmetry_basis, tube_pattern_columns};
+use super::kernel;
 use crate::lti::c2d::c2d_zoh;
 use crate::lti::connect::{sparse_left, sparse_right};
 use crate::lti::eig::eigen;
@@ -137,6 +138,18 @@ struct Modal {
     steps: Vec<ModalStep>,
     q_re: Vec<f64>,
     q_im: Vec<f64>,
+    /// The modal part of the owned outputs for `q` (without the feeder's contribution).
+    y: Vec<f64>,
+    /// `q` and `y` before the last step (the step writes out of place, so that one step can
+    /// be undone by swapping back).
+    prev: ModalPrev,
+}
+
+#[derive(Clone, Debug, Default)]
+struct ModalPrev {
+    q_re: Vec<f64>,
+    q_im: Vec<f64>,
+    y: Vec<f64>,
 }
 
 impl Modal {
@@ -172,31 +185,55 @@ impl Modal {
         self.steps.len() - 1
     }
 
+    /// Exact step over `dt` with the unit inputs `u` held; updates the modal outputs.
     fn step(&mut self, u: &[f64], dt: f64) {
         let k = self.discretised(dt);
+        std::mem::swap(&mut self.q_re, &mut self.prev.q_re);
+        std::mem::swap(&mut self.q_im, &mut self.prev.q_im);
+        std::mem::swap(&mut self.y, &mut self.prev.y);
         let s = &self.steps[k];
-        let (qr, qi) = (&mut self.q_re, &mut self.q_im);
-        for (((a, b), &mr), &mi) in qr.iter_mut().zip(qi.iter_mut()).zip(&s.mu_re).zip(&s.mu_im) {
-            let (x, y) = (*a, *b);
-            *a = mr * x - mi * y;
-            *b = mr * y + mi * x;
-        }
-        for (i, &ui) in u.iter().enumerate() {
-            if ui == 0.0 {
-                continue;
-            }
-            for (a, &g) in qr.iter_mut().zip(&s.g_re[i]) {
-                *a += g * ui;
-            }
-            for (b, &g) in qi.iter_mut().zip(&s.g_im[i]) {
-                *b += g * ui;
-            }
+        let b = kernel::Block {
+            mu_re: &s.mu_re,
+            mu_im: &s.mu_im,
+            g_re: &s.g_re,
+            g_im: &s.g_im,
+            c_re: &self.c_re,
+            c_imn: &self.c_imn,
+        };
+        kernel::step(
+            &b,
+            u,
+            (&self.prev.q_re, &self.prev.q_im),
+            (&mut self.q_re, &mut self.q_im),
+            &mut self.y,
+        );
+    }
+
+    fn is_finite(&self) -> bool {
+        self.q_re.iter().chain(&self.q_im).all(|v| v.is_finite())
+    }
+
+    /// Back to the state before the last step.
+    fn undo(&mut self) {
+        std::mem::swap(&mut self.q_re, &mut self.prev.q_re);
+        std::mem::swap(&mut self.q_im, &mut self.prev.q_im);
+        std::mem::swap(&mut self.y, &mut self.prev.y);
+    }
+
+    /// Recomputes the modal outputs after `q` was set.
+    fn refresh(&mut self) {
+        for (o, y) in self.y.iter_mut().enumerate() {
+            let r = kernel::Row {
+                re: &self.c_re[o],
+                imn: &self.c_imn[o],
+            };
+            *y = kernel::output_sum(r, &self.q_re, &self.q_im);
         }
     }
 
     /// Output row `o` given the feeder's state `xf` (empty without a feeder).
     fn output(&self, o: usize, xf: &[f64]) -> f64 {
-        let y = dot(&self.c_re[o], &self.q_re) + dot(&self.c_imn[o], &self.q_im);
+        let y = self.y[o];
         match &self.feed {
             Some(f) => y + dot(&f.c_feed[o], xf),
             None => y,
@@ -233,6 +270,7 @@ impl Modal {
             self.q_re[j] = q.re;
             self.q_im[j] = if self.lam[j].im == 0.0 { 0.0 } else { q.im };
         }
+        self.refresh();
     }
 }
 
@@ -361,6 +399,8 @@ pub struct FastPropagator {
     feed: Vec<Vec<(usize, f64)>>,
     /// Which unit owns pattern output `o` and its row there.
     owner: [(usize, usize); N_POUT],
+    /// Whether the previous buffers hold the state before the last step.
+    undoable: bool,
 }
 
 impl FastPropagator {
@@ -577,6 +617,7 @@ impl FastPropagator {
             y_pat: [0.0; N_POUT],
             feed,
             owner,
+            undoable: false,
         };
         p.refresh_outputs();
         Ok(p)
@@ -697,6 +738,12 @@ impl FastPropagator {
                 steps: Vec::new(),
                 q_re: vec![0.0; m],
                 q_im: vec![0.0; m],
+                y: vec![0.0; outputs.len()],
+                prev: ModalPrev {
+                    q_re: vec![0.0; m],
+                    q_im: vec![0.0; m],
+                    y: vec![0.0; outputs.len()],
+                },
             };
             md.discretised(dt);
             Some(md)
@@ -825,8 +872,10 @@ impl FastPropagator {
         }
     }
 
-    /// Exact step over `dt` with the inputs held.
-    pub fn step(&mut self, dt: f64) {
+    /// Exact step over `dt` with the inputs held. Returns whether the new state is finite
+    /// (from the outputs: a non-finite mode makes every output sum it enters non-finite, so
+    /// only units without outputs are checked directly).
+    pub fn step(&mut self, dt: f64) -> bool {
         for unit in &mut self.units {
             for (x, &i) in unit.u.iter_mut().zip(&unit.inputs) {
                 *x = self.u_pat[i];
@@ -836,7 +885,30 @@ impl FastPropagator {
                 Kind::Dense(d) => d.step(&unit.u, dt),
             }
         }
+        self.undoable = true;
         self.refresh_outputs();
+        self.y_pat.iter().all(|v| v.is_finite())
+            && self.units.iter().all(|u| match &u.kind {
+                Kind::Modal(m) => !m.y.is_empty() || m.is_finite(),
+                Kind::Dense(d) => d.x.iter().all(|v| v.is_finite()),
+            })
+    }
+
+    /// Undoes the last [`step`](Self::step) (O(1): every unit swaps back to its previous
+    /// buffers). Returns false, changing nothing, when the state was set since.
+    pub fn undo(&mut self) -> bool {
+        if !self.undoable {
+            return false;
+        }
+        for unit in &mut self.units {
+            match &mut unit.kind {
+                Kind::Modal(m) => m.undo(),
+                Kind::Dense(d) => std::mem::swap(&mut d.x, &mut d.scratch),
+            }
+        }
+        self.undoable = false;
+        self.refresh_outputs();
+        true
     }
 
     fn refresh_outputs(&mut self) {
@@ -884,7 +956,7 @@ impl FastPropagator {
     /// Whether every state is finite.
     pub fn is_finite(&self) -> bool {
         self.units.iter().all(|u| match &u.kind {
-            Kind::Modal(m) => m.q_re.iter().chain(&m.q_im).all(|v| v.is_finite()),
+            Kind::Modal(m) => m.is_finite(),
             Kind::Dense(d) => d.x.iter().all(|v| v.is_finite()),
         })
     }
@@ -894,6 +966,7 @@ impl FastPropagator {
     }
 
     pub fn set_state(&mut self, s: &[f64]) -> Result<(), String> {
+        self.undoable = false;
         if s.len() != self.state_len() {
             return Err(format!(
                 "state has {} entries, the fast plant {}",
@@ -909,6 +982,7 @@ impl FastPropagator {
                         m.q_re[j] = s[off + 2 * j];
                         m.q_im[j] = s[off + 2 * j + 1];
                     }
+                    m.refresh();
                     off += 2 * m.lam.len();
                 }
                 Kind::Dense(d) => {
@@ -977,6 +1051,7 @@ impl FastPropagator {
 
     /// Sets the state from symmetry-basis coordinates `x_T = T^T x`.
     pub(crate) fn set_symmetry_state(&mut self, xt: &DVector<f64>) {
+        self.undoable = false;
         for u in &mut self.units {
             let xs = DVector::from_iterator(u.states.len(), u.states.iter().map(|&s| xt[s]));
             match &mut u.kind {

@@ -4,6 +4,7 @@ pub mod config;
 pub mod exact;
 pub mod fast;
 pub mod initial;
+mod kernel;
 pub mod noise;
 pub mod sim;
 

@@ -25,6 +25,14 @@ impl Noise {
         }
     }
 
+    /// Becomes a copy of `other` without reallocating (for per-step snapshots).
+    pub fn copy_from(&mut self, other: &Noise) {
+        self.rng = other.rng.clone();
+        self.rms = other.rms;
+        self.index = other.index;
+        self.value.clone_from(&other.value);
+    }
+
     pub fn set_rms(&mut self, rms: f64) {
         self.rms = rms;
     }

@@ -59,7 +59,23 @@ pub struct Plant {
     /// Latest outputs.
     p_mic: [f64; N_TUBES],
     u_us: [f64; N_TUBES],
-    e_modal: [DVector<f64>; 3],
+    e_modal: [[f64; N_TUBES]; 3],
+    /// The speaker voltages held since the last step.
+    v_act: [f64; N_SPEAKERS],
+    /// What a failed step restores (buffers reused from step to step; `None` only while a
+    /// step runs, or before the first).
+    rollback: Option<Box<Rollback>>,
+}
+
+/// The plant before the current step.
+#[derive(Clone, Debug)]
+struct Rollback {
+    time: f64,
+    noise: Noise,
+    v_act: [f64; N_SPEAKERS],
+    /// The full state, taken only for steps of several internal steps (the fast propagation
+    /// undoes a single internal step in O(1)).
+    state: PlantState,
 }
 
 fn index(names: &[String], name: &str) -> Result<usize, String> {
@@ -81,13 +97,19 @@ impl Plant {
         } else {
             Engine::Reference(Box::new(Reference::new(&cfg, &net)?))
         };
+        let noise = Noise::new(cfg.noise_seed, cfg.noise_rms, N_TUBES);
         let mut plant = Plant {
-            noise: Noise::new(cfg.noise_seed, cfg.noise_rms, N_TUBES),
+            rollback: None,
+            noise,
             engine,
             time: 0.0,
             p_mic: [0.0; N_TUBES],
             u_us: [0.0; N_TUBES],
-            e_modal: CONTROLLED.map(mic_basis),
+            e_modal: CONTROLLED.map(|m| {
+                let e = mic_basis(m);
+                std::array::from_fn(|k| e[k])
+            }),
+            v_act: [0.0; N_SPEAKERS],
             cfg,
         };
         plant.prepare_inputs(0.0);
@@ -164,8 +186,8 @@ impl Plant {
     }
     /// Modal pressures cos 5, sin 5, cos 6 (Pa): `e_mic^T p_mic`.
     pub fn modal_pressures(&self) -> [f64; 3] {
-        let p = DVector::from_row_slice(&self.p_mic);
-        [0, 1, 2].map(|i| self.e_modal[i].dot(&p))
+        self.e_modal
+            .map(|e| e.iter().zip(&self.p_mic).map(|(a, b)| a * b).sum())
     }
 
     /// Sizes of the independently propagated components (units of the fast propagation).
@@ -182,21 +204,14 @@ impl Plant {
         self.noise.set_rms(rms);
     }
 
-    /// Advances by `h > 0` with the speaker voltages `v_act` held.
+    /// Advances by `h > 0` with the speaker voltages `v_act` held. On an error the plant is
+    /// left exactly as it was before the call.
     pub fn step(&mut self, v_act: &[f64; N_SPEAKERS], h: f64) -> Result<(), String> {
         if !(h.is_finite() && h > 0.0) {
             return Err(format!("step size {h} must be finite and > 0"));
         }
         if let Some(j) = v_act.iter().position(|v| !v.is_finite()) {
             return Err(format!("v_act[{}] = {} is not finite", j + 1, v_act[j]));
-        }
-        match &mut self.engine {
-            Engine::Reference(r) => {
-                for (j, &i) in r.idx_v.iter().enumerate() {
-                    r.u[i] = v_act[j];
-                }
-            }
-            Engine::Fast(f) => f.set_voltages(v_act),
         }
         let dt = self.cfg.internal_dt();
         // Whole internal steps, then a remainder computed from h (not from absolute times) so
@@ -207,37 +222,91 @@ impl Plant {
             whole = ratio.floor();
         }
         let remainder = h - whole * dt;
+        let with_remainder = whole * dt < h && remainder > STEP_TOL * dt;
+        let internal = whole as u64 + u64::from(with_remainder);
+
+        let undo_in_place = internal == 1 && matches!(self.engine, Engine::Fast(_));
+        let mut rb = self
+            .rollback
+            .take()
+            .unwrap_or_else(|| Box::new(Rollback::empty()));
+        rb.time = self.time;
+        rb.noise.copy_from(&self.noise);
+        rb.v_act = self.v_act;
+        if !undo_in_place {
+            self.save_into(&mut rb.state);
+        }
+        self.set_voltages(v_act);
         let t0 = self.time;
+        let mut finite = true;
         for k in 0..whole as u64 {
-            self.internal_step(t0 + k as f64 * dt, dt);
+            finite = self.internal_step(t0 + k as f64 * dt, dt);
+            if !finite {
+                break;
+            }
         }
-        if whole * dt < h && remainder > STEP_TOL * dt {
-            self.internal_step(t0 + whole * dt, remainder);
+        if finite && with_remainder {
+            finite = self.internal_step(t0 + whole * dt, remainder);
         }
-        self.time = t0 + h;
-        self.prepare_inputs(self.time);
-        self.update_outputs();
-        if !self.state_finite() {
-            return Err(format!(
-                "the plant state is not finite at t = {}",
-                self.time
-            ));
-        }
-        Ok(())
+        let result = if finite {
+            self.time = t0 + h;
+            self.prepare_inputs(self.time);
+            self.update_outputs();
+            Ok(())
+        } else {
+            let failed_at = self.time;
+            self.roll_back(&rb, undo_in_place)?;
+            Err(format!(
+                "the plant state would not be finite after the step from t = {failed_at} by {h} s"
+            ))
+        };
+        self.rollback = Some(rb);
+        result
     }
 
-    fn internal_step(&mut self, t: f64, dt: f64) {
+    fn roll_back(&mut self, rb: &Rollback, undo_in_place: bool) -> Result<(), String> {
+        if undo_in_place {
+            let Engine::Fast(f) = &mut self.engine else {
+                return Err("in-place undo needs the fast propagation".into());
+            };
+            if !f.undo() {
+                return Err("the step cannot be undone".into());
+            }
+            self.noise.copy_from(&rb.noise);
+            self.time = rb.time;
+            self.set_voltages(&rb.v_act);
+            self.prepare_inputs(self.time);
+            self.update_outputs();
+            Ok(())
+        } else {
+            self.restore(&rb.state)?;
+            self.set_voltages(&rb.v_act);
+            self.update_outputs();
+            Ok(())
+        }
+    }
+
+    fn set_voltages(&mut self, v_act: &[f64; N_SPEAKERS]) {
+        self.v_act = *v_act;
+        match &mut self.engine {
+            Engine::Reference(r) => {
+                for (j, &i) in r.idx_v.iter().enumerate() {
+                    r.u[i] = v_act[j];
+                }
+            }
+            Engine::Fast(f) => f.set_voltages(v_act),
+        }
+    }
+
+    /// One internal step; returns whether the state stayed finite.
+    fn internal_step(&mut self, t: f64, dt: f64) -> bool {
         self.prepare_inputs(t);
         match &mut self.engine {
-            Engine::Reference(r) => r.prop.step(&mut r.z, &r.u, dt),
+            Engine::Reference(r) => {
+                r.prop.step(&mut r.z, &r.u, dt);
+                r.z.iter().all(|v| v.is_finite())
+            }
             Engine::Fast(f) => f.step(dt),
-        }
-    }
-
-    fn state_finite(&self) -> bool {
-        match &self.engine {
-            Engine::Reference(r) => r.z.iter().all(|v| v.is_finite()),
-            Engine::Fast(f) => f.is_finite(),
         }
     }
 
@@ -276,7 +345,7 @@ impl Plant {
             }
             Engine::Fast(f) => f.state_into(&mut out.z),
         }
-        out.noise.clone_from(&self.noise);
+        out.noise.copy_from(&self.noise);
     }
 
     pub fn state(&self) -> PlantState {
@@ -313,6 +382,22 @@ impl Plant {
         self.prepare_inputs(self.time);
         self.update_outputs();
         Ok(())
+    }
+}
+
+impl Rollback {
+    fn empty() -> Rollback {
+        let noise = Noise::new(0, 0.0, 0);
+        Rollback {
+            time: 0.0,
+            noise: noise.clone(),
+            v_act: [0.0; N_SPEAKERS],
+            state: PlantState {
+                time: 0.0,
+                z: Vec::new(),
+                noise,
+            },
+        }
     }
 }
 

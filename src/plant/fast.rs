@@ -32,6 +32,7 @@ use crate::rig::params::{N_SPEAKERS, N_TUBES};
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use serde::Serialize;
+use wide::f64x4;
 
 /// Relative size below which a transformed matrix entry is round-off of an exact zero.
 const COUPLING_TOL: f64 = 1e-11;
@@ -100,11 +101,9 @@ fn feeder_state(m: &Modal, xt: &DVector<f64>) -> DVector<f64> {
 #[derive(Clone, Debug)]
 struct ModalStep {
     dt: f64,
-    mu_re: Vec<f64>,
-    mu_im: Vec<f64>,
-    /// Per unit input: the modal input vector `phi(lambda h) h (V^-1 B)_i`.
-    g_re: Vec<Vec<f64>>,
-    g_im: Vec<Vec<f64>>,
+    /// `mu = exp(lambda h)`, per unit input the modal input vector
+    /// `phi(lambda h) h (V^-1 B)_i`, and the output rows, packed for the kernel.
+    coef: Vec<f64x4>,
 }
 
 /// A feed-forward subsystem (another unit, dense) that drives a modal unit.
@@ -136,8 +135,9 @@ struct Modal {
     c_imn: Vec<Vec<f64>>,
     feed: Option<ModalFeed>,
     steps: Vec<ModalStep>,
-    q_re: Vec<f64>,
-    q_im: Vec<f64>,
+    shape: kernel::Shape,
+    /// The modal coordinates, packed (`kernel::get` reads mode `j`).
+    q: Vec<f64x4>,
     /// The modal part of the owned outputs for `q` (without the feeder's contribution).
     y: Vec<f64>,
     /// `q` and `y` before the last step (the step writes out of place, so that one step can
@@ -147,8 +147,7 @@ struct Modal {
 
 #[derive(Clone, Debug, Default)]
 struct ModalPrev {
-    q_re: Vec<f64>,
-    q_im: Vec<f64>,
+    q: Vec<f64x4>,
     y: Vec<f64>,
 }
 
@@ -159,25 +158,29 @@ impl Modal {
         }
         let m = self.lam.len();
         let ni = self.vinv_b.ncols();
-        let mut s = ModalStep {
-            dt,
-            mu_re: vec![0.0; m],
-            mu_im: vec![0.0; m],
-            g_re: vec![vec![0.0; m]; ni],
-            g_im: vec![vec![0.0; m]; ni],
-        };
+        let (mut mu_re, mut mu_im) = (vec![0.0; m], vec![0.0; m]);
+        let (mut g_re, mut g_im) = (vec![vec![0.0; m]; ni], vec![vec![0.0; m]; ni]);
         for (j, &lam) in self.lam.iter().enumerate() {
             let mu = (lam * dt).exp();
             let f = zoh_factor(lam, dt);
             let real = lam.im == 0.0;
-            s.mu_re[j] = mu.re;
-            s.mu_im[j] = if real { 0.0 } else { mu.im };
+            mu_re[j] = mu.re;
+            mu_im[j] = if real { 0.0 } else { mu.im };
             for i in 0..ni {
                 let g = f * self.vinv_b[(j, i)];
-                s.g_re[i][j] = g.re;
-                s.g_im[i][j] = if real { 0.0 } else { g.im };
+                g_re[i][j] = g.re;
+                g_im[i][j] = if real { 0.0 } else { g.im };
             }
         }
+        let s = ModalStep {
+            dt,
+            coef: kernel::pack(
+                self.shape,
+                (&mu_re, &mu_im),
+                (&g_re, &g_im),
+                (&self.c_re, &self.c_imn),
+            ),
+        };
         if self.steps.len() >= CACHE {
             self.steps.truncate(CACHE - 1);
         }
@@ -188,47 +191,37 @@ impl Modal {
     /// Exact step over `dt` with the unit inputs `u` held; updates the modal outputs.
     fn step(&mut self, u: &[f64], dt: f64) {
         let k = self.discretised(dt);
-        std::mem::swap(&mut self.q_re, &mut self.prev.q_re);
-        std::mem::swap(&mut self.q_im, &mut self.prev.q_im);
+        std::mem::swap(&mut self.q, &mut self.prev.q);
         std::mem::swap(&mut self.y, &mut self.prev.y);
-        let s = &self.steps[k];
-        let b = kernel::Block {
-            mu_re: &s.mu_re,
-            mu_im: &s.mu_im,
-            g_re: &s.g_re,
-            g_im: &s.g_im,
-            c_re: &self.c_re,
-            c_imn: &self.c_imn,
-        };
         kernel::step(
-            &b,
+            self.shape,
+            &self.steps[k].coef,
             u,
-            (&self.prev.q_re, &self.prev.q_im),
-            (&mut self.q_re, &mut self.q_im),
+            &self.prev.q,
+            &mut self.q,
             &mut self.y,
         );
     }
 
     fn is_finite(&self) -> bool {
-        self.q_re.iter().chain(&self.q_im).all(|v| v.is_finite())
+        self.q.iter().all(|v| v.is_finite().all())
     }
 
     /// Back to the state before the last step.
     fn undo(&mut self) {
-        std::mem::swap(&mut self.q_re, &mut self.prev.q_re);
-        std::mem::swap(&mut self.q_im, &mut self.prev.q_im);
+        std::mem::swap(&mut self.q, &mut self.prev.q);
         std::mem::swap(&mut self.y, &mut self.prev.y);
     }
 
     /// Recomputes the modal outputs after `q` was set.
     fn refresh(&mut self) {
-        for (o, y) in self.y.iter_mut().enumerate() {
-            let r = kernel::Row {
-                re: &self.c_re[o],
-                imn: &self.c_imn[o],
-            };
-            *y = kernel::output_sum(r, &self.q_re, &self.q_im);
-        }
+        let coef = &self.steps[0].coef;
+        kernel::outputs(self.shape, coef, &self.q, &mut self.y);
+    }
+
+    /// Mode `j`: (re, im).
+    fn mode(&self, j: usize) -> (f64, f64) {
+        kernel::get(&self.q, j)
     }
 
     /// Output row `o` given the feeder's state `xf` (empty without a feeder).
@@ -253,7 +246,8 @@ impl Modal {
         let n = self.v.nrows();
         let mut x = DVector::zeros(n);
         for j in 0..self.lam.len() {
-            let q = Complex64::new(self.q_re[j], self.q_im[j]) + self.feed_term(j, xf);
+            let (re, im) = self.mode(j);
+            let q = Complex64::new(re, im) + self.feed_term(j, xf);
             for i in 0..n {
                 x[i] += self.weight[j] * (self.v[(i, j)] * q).re;
             }
@@ -262,13 +256,14 @@ impl Modal {
     }
 
     fn set_physical(&mut self, x: &DVector<f64>, xf: &DVector<f64>) {
+        self.q.fill(f64x4::ZERO);
         for j in 0..self.lam.len() {
             let q: Complex64 = (0..x.len())
                 .map(|i| self.vinv[(j, i)] * x[i])
                 .sum::<Complex64>()
                 - self.feed_term(j, xf);
-            self.q_re[j] = q.re;
-            self.q_im[j] = if self.lam[j].im == 0.0 { 0.0 } else { q.im };
+            let im = if self.lam[j].im == 0.0 { 0.0 } else { q.im };
+            kernel::set(&mut self.q, j, q.re, im);
         }
         self.refresh();
     }
@@ -387,8 +382,9 @@ pub struct FastPropagator {
     units: Vec<Unit>,
     /// `x_T = T^T x` (orthogonal symmetry basis).
     basis: DMatrix<f64>,
-    /// `e_tube[k][b]`, `e_sp[j][a]`.
+    /// `e_tube[k][b]`, its transpose `e_pat[b][k]`, `e_sp[j][a]`.
     e_tube: [[f64; N_TUBES]; N_TUBES],
+    e_pat: [[f64; N_TUBES]; N_TUBES],
     e_sp: [[f64; N_SPEAKERS]; N_SPEAKERS],
     /// Physical inputs `[v (6), n (12), d (12)]` and their patterns.
     u_phys: [f64; N_PIN],
@@ -611,6 +607,7 @@ impl FastPropagator {
             units,
             basis: t,
             e_tube,
+            e_pat: std::array::from_fn(|b| std::array::from_fn(|k| e_tube[k][b])),
             e_sp,
             u_phys: [0.0; N_PIN],
             u_pat: [0.0; N_PIN],
@@ -726,6 +723,11 @@ impl FastPropagator {
                         .collect()
                 })
                 .collect();
+            let shape = kernel::Shape {
+                modes: m,
+                inputs: vinv_b.ncols(),
+                outputs: outputs.len(),
+            };
             let mut md = Modal {
                 lam,
                 v,
@@ -736,12 +738,11 @@ impl FastPropagator {
                 c_imn,
                 feed,
                 steps: Vec::new(),
-                q_re: vec![0.0; m],
-                q_im: vec![0.0; m],
+                shape,
+                q: vec![f64x4::ZERO; shape.state_len()],
                 y: vec![0.0; outputs.len()],
                 prev: ModalPrev {
-                    q_re: vec![0.0; m],
-                    q_im: vec![0.0; m],
+                    q: vec![f64x4::ZERO; shape.state_len()],
                     y: vec![0.0; outputs.len()],
                 },
             };
@@ -818,36 +819,36 @@ impl FastPropagator {
         }
     }
 
+    /// Tube-pattern inputs from physical ones: `x_b = sum_k e_tube[k][b] x_k`, accumulated
+    /// row by row (`e_tube[k]` is contiguous over the patterns, so this vectorises).
     fn set_tube_inputs(&mut self, base: usize, x: &[f64; N_TUBES]) {
         self.u_phys[base..base + N_TUBES].copy_from_slice(x);
-        if x.iter().all(|&v| v == 0.0) {
-            self.u_pat[base..base + N_TUBES].fill(0.0);
-            return;
-        }
-        for b in 0..N_TUBES {
-            let mut s = 0.0;
-            for (k, &xk) in x.iter().enumerate() {
-                s += self.e_tube[k][b] * xk;
+        let mut acc = [0.0; N_TUBES];
+        if x.iter().any(|&v| v != 0.0) {
+            for (e, &xk) in self.e_tube.iter().zip(x) {
+                for (a, &eb) in acc.iter_mut().zip(e) {
+                    *a += eb * xk;
+                }
             }
-            self.u_pat[base + b] = s;
         }
+        self.u_pat[base..base + N_TUBES].copy_from_slice(&acc);
     }
 
-    /// Physical output `o` (`p_mic` 0..12, `u_us` 12..24) with feedthrough.
-    fn output(&self, o: usize) -> f64 {
-        let (base, k) = if o < POUT_U {
-            (0, o)
-        } else {
-            (POUT_U, o - POUT_U)
-        };
-        let mut y = 0.0;
-        for b in 0..N_TUBES {
-            y += self.e_tube[k][b] * self.y_pat[base + b];
+    /// Physical outputs (`base` 0: `p_mic`, `POUT_U`: `u_us`) with feedthrough:
+    /// `y_k = sum_b e_pat[b][k] y_b + D u`, accumulated pattern by pattern.
+    fn outputs(&self, base: usize, y: &mut [f64; N_TUBES]) {
+        let mut acc = [0.0; N_TUBES];
+        for (e, &yb) in self.e_pat.iter().zip(&self.y_pat[base..base + N_TUBES]) {
+            for (a, &ek) in acc.iter_mut().zip(e) {
+                *a += ek * yb;
+            }
         }
-        for &(i, v) in &self.feed[o] {
-            y += v * self.u_phys[i];
+        for (k, a) in acc.iter_mut().enumerate() {
+            for &(i, v) in &self.feed[base + k] {
+                *a += v * self.u_phys[i];
+            }
         }
-        y
+        *y = acc;
     }
 
     /// Sets the noise, computes `u_us` (with zero excess) and sets the dead-zone excess.
@@ -856,20 +857,14 @@ impl FastPropagator {
         nz.copy_from_slice(&noise[..N_TUBES]);
         self.set_tube_inputs(PIN_N, &nz);
         self.set_tube_inputs(PIN_D, &[0.0; N_TUBES]);
-        let mut d = [0.0; N_TUBES];
-        for k in 0..N_TUBES {
-            let uu = self.output(POUT_U + k);
-            u_us[k] = uu;
-            d[k] = uu - uu.clamp(-u_sat, u_sat);
-        }
+        self.outputs(POUT_U, u_us);
+        let d = u_us.map(|uu| uu - uu.clamp(-u_sat, u_sat));
         self.set_tube_inputs(PIN_D, &d);
     }
 
     /// Microphone pressures with the current inputs.
     pub fn p_mic(&self, p: &mut [f64; N_TUBES]) {
-        for (k, pk) in p.iter_mut().enumerate() {
-            *pk = self.output(k);
-        }
+        self.outputs(0, p);
     }
 
     /// Exact step over `dt` with the inputs held. Returns whether the new state is finite
@@ -912,21 +907,27 @@ impl FastPropagator {
     }
 
     fn refresh_outputs(&mut self) {
-        for (o, &(ui, r)) in self.owner.iter().enumerate() {
-            let unit = &self.units[ui];
-            self.y_pat[o] = match &unit.kind {
+        let units = &self.units;
+        for unit in units {
+            match &unit.kind {
                 Kind::Modal(m) => {
                     let xf: &[f64] = match &m.feed {
-                        Some(f) => match &self.units[f.unit].kind {
+                        Some(f) => match &units[f.unit].kind {
                             Kind::Dense(d) => d.x.as_slice(),
                             Kind::Modal(_) => unreachable!("feeders are dense"),
                         },
                         None => &[],
                     };
-                    m.output(r, xf)
+                    for (r, &o) in unit.outputs.iter().enumerate() {
+                        self.y_pat[o] = m.output(r, xf);
+                    }
                 }
-                Kind::Dense(d) => d.c.row(r).dot(&d.x.transpose()),
-            };
+                Kind::Dense(d) => {
+                    for (r, &o) in unit.outputs.iter().enumerate() {
+                        self.y_pat[o] = d.c.row(r).dot(&d.x.transpose());
+                    }
+                }
+            }
         }
     }
 
@@ -943,9 +944,10 @@ impl FastPropagator {
         for u in &self.units {
             match &u.kind {
                 Kind::Modal(m) => {
-                    for (r, i) in m.q_re.iter().zip(&m.q_im) {
-                        s.push(*r);
-                        s.push(*i);
+                    for j in 0..m.lam.len() {
+                        let (re, im) = m.mode(j);
+                        s.push(re);
+                        s.push(im);
                     }
                 }
                 Kind::Dense(d) => s.extend(d.x.iter()),
@@ -978,9 +980,10 @@ impl FastPropagator {
         for u in &mut self.units {
             match &mut u.kind {
                 Kind::Modal(m) => {
+                    // Zero the padding too (a non-finite input of a failed step reaches it).
+                    m.q.fill(f64x4::ZERO);
                     for j in 0..m.lam.len() {
-                        m.q_re[j] = s[off + 2 * j];
-                        m.q_im[j] = s[off + 2 * j + 1];
+                        kernel::set(&mut m.q, j, s[off + 2 * j], s[off + 2 * j + 1]);
                     }
                     m.refresh();
                     off += 2 * m.lam.len();

@@ -5,85 +5,117 @@
 //! `q_j = mu_j q0_j + sum_i g_ij u_i` and, per output row `o`,
 //! `y_o = sum_j c_re_oj Re q_j + c_imn_oj Im q_j`.
 //!
-//! The output sums run in [`LANES`] interleaved accumulators (mode `j` in lane `j % LANES`,
-//! the remainder in a tail), so the loop vectorises and its summation order, and with it
-//! every bit of the result, is fixed: [`output_sum`] computes exactly what the fused step
-//! computes, so outputs recomputed after a restore equal those of an uninterrupted run.
-//! The chunks run as `wide` SIMD vectors: element-wise IEEE operations, so every lane gives
-//! the bits of the scalar expression whatever the vector width of the machine.
+//! Memory layout: the modes are packed in chunks of [`LANES`], each coefficient of a chunk
+//! one SIMD vector (lane `l` is mode `LANES c + l`), the chunk's coefficients contiguous
+//! (`mu_re, mu_im, g_re[0], g_im[0], .., c_re[0], c_imn[0], ..`), so that a step reads one
+//! stream of coefficients and one of states. The last chunk is padded with modes whose
+//! coefficients are zero: they stay zero and add zero to every sum.
+//!
+//! The output sums run in the lanes and are combined in a fixed order at the end, so the
+//! result does not depend on the machine's vector width (element-wise IEEE operations), and
+//! [`outputs`] computes exactly what the fused [`step`] computes: outputs recomputed after a
+//! restore equal those of an uninterrupted run, bit for bit.
 
 use wide::f64x4;
 
-/// Interleaved accumulators of the output sums.
+/// Modes per chunk.
 pub const LANES: usize = 4;
 
-/// Most inputs and outputs per block with a specialised loop (the rig's units have up to 3
-/// and 2); larger blocks take the generic loop, which computes the same sums.
+/// Most active inputs and outputs per block with a specialised loop (the rig's units have up
+/// to 3 and 2); other shapes take the generic loop, which computes the same expressions.
 const MAX_FIXED_IN: usize = 3;
-const MAX_FIXED_OUT: usize = 2;
 
-/// One output row in modal coordinates.
-#[derive(Clone, Copy)]
-pub struct Row<'a> {
-    pub re: &'a [f64],
-    pub imn: &'a [f64],
+/// The shape of a packed block.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shape {
+    pub modes: usize,
+    pub inputs: usize,
+    pub outputs: usize,
 }
 
-/// One input column in modal coordinates, with the input's value.
-#[derive(Clone, Copy)]
-struct Input<'a> {
-    re: &'a [f64],
-    im: &'a [f64],
-    u: f64,
+impl Shape {
+    pub fn chunks(&self) -> usize {
+        self.modes.div_ceil(LANES)
+    }
+    /// Coefficient vectors per chunk.
+    pub fn stride(&self) -> usize {
+        2 + 2 * self.inputs + 2 * self.outputs
+    }
+    /// State vectors (re, im per chunk).
+    pub fn state_len(&self) -> usize {
+        2 * self.chunks()
+    }
+    fn g(&self, i: usize) -> usize {
+        2 + 2 * i
+    }
+    fn c(&self, o: usize) -> usize {
+        2 + 2 * self.inputs + 2 * o
+    }
 }
 
-/// A block of `m` modes: its discretisation, its input columns and output rows.
-pub struct Block<'a> {
-    pub mu_re: &'a [f64],
-    pub mu_im: &'a [f64],
-    /// Per input `i`: the modal input vector (`g_re[i]`, `g_im[i]`).
-    pub g_re: &'a [Vec<f64>],
-    pub g_im: &'a [Vec<f64>],
-    /// Per output row `o`: `c_re[o]`, `c_imn[o]`.
-    pub c_re: &'a [Vec<f64>],
-    pub c_imn: &'a [Vec<f64>],
-}
-
-/// `y = sum_j c_re_j q_re_j + c_imn_j q_im_j` in the kernel's summation order.
-pub fn output_sum(c: Row, q_re: &[f64], q_im: &[f64]) -> f64 {
-    let m = q_re.len();
-    let (cr, ci, qi) = (&c.re[..m], &c.imn[..m], &q_im[..m]);
-    let mut acc = [0.0f64; LANES];
-    let full = m - m % LANES;
-    for j0 in (0..full).step_by(LANES) {
-        for l in 0..LANES {
-            let j = j0 + l;
-            acc[l] += cr[j] * q_re[j] + ci[j] * qi[j];
+/// The coefficients of a block (per mode `mu`, per input `g_re[i]`, `g_im[i]`, per output
+/// row `c_re[o]`, `c_imn[o]`), packed.
+pub fn pack(
+    shape: Shape,
+    mu: (&[f64], &[f64]),
+    g: (&[Vec<f64>], &[Vec<f64>]),
+    c: (&[Vec<f64>], &[Vec<f64>]),
+) -> Vec<f64x4> {
+    let mut out = vec![f64x4::ZERO; shape.chunks() * shape.stride()];
+    let mut put = |slot: usize, src: &[f64]| {
+        for (j, &v) in src.iter().enumerate().take(shape.modes) {
+            out[(j / LANES) * shape.stride() + slot].as_mut_array()[j % LANES] = v;
         }
+    };
+    put(0, mu.0);
+    put(1, mu.1);
+    for i in 0..shape.inputs {
+        put(shape.g(i), &g.0[i]);
+        put(shape.g(i) + 1, &g.1[i]);
     }
-    let mut tail = 0.0;
-    for j in full..m {
-        tail += cr[j] * q_re[j] + ci[j] * qi[j];
+    for o in 0..shape.outputs {
+        put(shape.c(o), &c.0[o]);
+        put(shape.c(o) + 1, &c.1[o]);
     }
-    finish(acc, tail)
+    out
+}
+
+/// Mode `j` of a packed state: (re, im).
+pub fn get(q: &[f64x4], j: usize) -> (f64, f64) {
+    let (c, l) = (j / LANES, j % LANES);
+    (q[2 * c].as_array()[l], q[2 * c + 1].as_array()[l])
+}
+
+/// Sets mode `j` of a packed state.
+pub fn set(q: &mut [f64x4], j: usize, re: f64, im: f64) {
+    let (c, l) = (j / LANES, j % LANES);
+    q[2 * c].as_mut_array()[l] = re;
+    q[2 * c + 1].as_mut_array()[l] = im;
 }
 
 #[inline(always)]
-fn finish(acc: [f64; LANES], tail: f64) -> f64 {
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+fn finish(acc: f64x4) -> f64 {
+    let a = acc.to_array();
+    (a[0] + a[1]) + (a[2] + a[3])
+}
+
+/// The outputs of the packed state `q`, in the order [`step`] sums them.
+pub fn outputs(shape: Shape, coef: &[f64x4], q: &[f64x4], y: &mut [f64]) {
+    let s = shape.stride();
+    for (o, yo) in y.iter_mut().enumerate().take(shape.outputs) {
+        let mut acc = f64x4::ZERO;
+        for (k, x) in coef.chunks_exact(s).zip(q.chunks_exact(2)) {
+            acc += k[shape.c(o)] * x[0] + k[shape.c(o) + 1] * x[1];
+        }
+        *yo = finish(acc);
+    }
 }
 
 /// Steps the block from `q0` into `q` with the inputs `u` held and writes its outputs into
-/// `y` (one per row). Inputs that are zero are skipped (the excess is zero until a grid
-/// saturates).
-pub fn step(
-    b: &Block,
-    u: &[f64],
-    q0: (&[f64], &[f64]),
-    q: (&mut [f64], &mut [f64]),
-    y: &mut [f64],
-) {
-    debug_assert_eq!(b.c_re.len(), y.len());
+/// `y`. Inputs that are zero are skipped (the excess is zero until a grid saturates).
+pub fn step(shape: Shape, coef: &[f64x4], u: &[f64], q0: &[f64x4], q: &mut [f64x4], y: &mut [f64]) {
+    debug_assert_eq!(u.len(), shape.inputs);
+    debug_assert_eq!(y.len(), shape.outputs);
     let mut active = [0usize; MAX_FIXED_IN];
     let mut n = 0;
     for (i, &ui) in u.iter().enumerate() {
@@ -95,147 +127,93 @@ pub fn step(
         }
     }
     macro_rules! fixed {
-        ($($ni:literal, $no:literal);*) => {
-            match (n, b.c_re.len()) {
-                $(($ni, $no) => {
-                    let inputs: [Input; $ni] = std::array::from_fn(|k| {
-                        let i = active[k];
-                        Input { re: &b.g_re[i], im: &b.g_im[i], u: u[i] }
-                    });
-                    let rows: [Row; $no] = std::array::from_fn(|o| Row {
-                        re: &b.c_re[o],
-                        imn: &b.c_imn[o],
-                    });
+        ($($na:literal, $no:literal);*) => {
+            match (n, shape.outputs) {
+                $(($na, $no) => {
+                    let g: [(usize, f64x4); $na] =
+                        std::array::from_fn(|t| (shape.g(active[t]), f64x4::splat(u[active[t]])));
                     let out: &mut [f64; $no] = y.try_into().expect("length matched");
-                    step_fixed::<$ni, $no>(b, &inputs, &rows, q0, q, out)
+                    step_fixed::<$na, $no>(shape, coef, &g, q0, q, out)
                 })*
-                _ => step_generic(b, u, q0, q, y),
+                _ => step_generic(shape, coef, u, q0, q, y),
             }
         };
     }
-    const _: () = assert!(MAX_FIXED_IN == 3 && MAX_FIXED_OUT == 2);
+    const _: () = assert!(MAX_FIXED_IN == 3);
     fixed!(0, 0; 1, 0; 2, 0; 3, 0; 0, 1; 1, 1; 2, 1; 3, 1; 0, 2; 1, 2; 2, 2; 3, 2)
 }
 
-/// One mode: the stepped state.
+/// One chunk: the stepped state.
 #[inline(always)]
-fn advance(mu: (&[f64], &[f64]), q0: (&[f64], &[f64]), inputs: &[Input], j: usize) -> (f64, f64) {
-    let (xr, xi) = (q0.0[j], q0.1[j]);
-    let (mr, mi) = (mu.0[j], mu.1[j]);
+fn advance(k: &[f64x4], x: &[f64x4], g: &[(usize, f64x4)]) -> (f64x4, f64x4) {
+    let (xr, xi) = (x[0], x[1]);
+    let (mr, mi) = (k[0], k[1]);
     let mut nr = mr * xr - mi * xi;
     let mut ni = mr * xi + mi * xr;
-    for inp in inputs {
-        nr += inp.re[j] * inp.u;
-        ni += inp.im[j] * inp.u;
+    for &(slot, u) in g {
+        nr += k[slot] * u;
+        ni += k[slot + 1] * u;
     }
     (nr, ni)
 }
 
 #[inline(always)]
-fn load(s: &[f64], j: usize) -> f64x4 {
-    let a: [f64; LANES] = s[j..j + LANES].try_into().expect("a full chunk");
-    f64x4::from(a)
-}
-
-#[inline(always)]
-fn store(s: &mut [f64], j: usize, v: f64x4) {
-    s[j..j + LANES].copy_from_slice(&v.to_array());
-}
-
-/// The fixed-shape loop: chunks of [`LANES`] modes as SIMD vectors (lane `l` of a chunk is
-/// mode `j0 + l`, each lane computing exactly the scalar expressions of [`advance`] and
-/// [`output_sum`]), then the remainder mode by mode.
-#[inline(always)]
-fn step_fixed<const NI: usize, const NO: usize>(
-    b: &Block,
-    inputs: &[Input; NI],
-    rows: &[Row; NO],
-    q0: (&[f64], &[f64]),
-    q: (&mut [f64], &mut [f64]),
+fn step_fixed<const NA: usize, const NO: usize>(
+    shape: Shape,
+    coef: &[f64x4],
+    g: &[(usize, f64x4); NA],
+    q0: &[f64x4],
+    q: &mut [f64x4],
     y: &mut [f64; NO],
 ) {
-    let (q_re, q_im) = q;
-    let m = q_re.len();
-    let mu = (&b.mu_re[..m], &b.mu_im[..m]);
-    let q0 = (&q0.0[..m], &q0.1[..m]);
-    let q_im = &mut q_im[..m];
-    let inputs: [Input; NI] = inputs.map(|i| Input {
-        re: &i.re[..m],
-        im: &i.im[..m],
-        u: i.u,
-    });
-    let rows: [Row; NO] = rows.map(|r| Row {
-        re: &r.re[..m],
-        imn: &r.imn[..m],
-    });
-    let us: [f64x4; NI] = inputs.map(|i| f64x4::splat(i.u));
+    let c: [usize; NO] = std::array::from_fn(|o| shape.c(o));
     let mut acc = [f64x4::ZERO; NO];
-    let full = m - m % LANES;
-    for j in (0..full).step_by(LANES) {
-        let (xr, xi) = (load(q0.0, j), load(q0.1, j));
-        let (mr, mi) = (load(mu.0, j), load(mu.1, j));
-        let mut nr = mr * xr - mi * xi;
-        let mut ni = mr * xi + mi * xr;
-        for (inp, &u) in inputs.iter().zip(&us) {
-            nr += load(inp.re, j) * u;
-            ni += load(inp.im, j) * u;
-        }
-        store(q_re, j, nr);
-        store(q_im, j, ni);
-        for (a, r) in acc.iter_mut().zip(&rows) {
-            *a += load(r.re, j) * nr + load(r.imn, j) * ni;
-        }
-    }
-    let mut tail = [0.0f64; NO];
-    for j in full..m {
-        let (nr, ni) = advance(mu, q0, &inputs, j);
-        q_re[j] = nr;
-        q_im[j] = ni;
-        for (t, r) in tail.iter_mut().zip(&rows) {
-            *t += r.re[j] * nr + r.imn[j] * ni;
+    for ((k, x), z) in coef
+        .chunks_exact(shape.stride())
+        .zip(q0.chunks_exact(2))
+        .zip(q.chunks_exact_mut(2))
+    {
+        let (nr, ni) = advance(k, x, g);
+        z[0] = nr;
+        z[1] = ni;
+        for (a, &co) in acc.iter_mut().zip(&c) {
+            *a += k[co] * nr + k[co + 1] * ni;
         }
     }
     for o in 0..NO {
-        y[o] = finish(acc[o].to_array(), tail[o]);
+        y[o] = finish(acc[o]);
     }
 }
 
-/// Any number of inputs and outputs: the state first, then the output sums.
+/// Any number of inputs and outputs: the same expressions, in loops of run-time length.
 fn step_generic(
-    b: &Block,
+    shape: Shape,
+    coef: &[f64x4],
     u: &[f64],
-    q0: (&[f64], &[f64]),
-    q: (&mut [f64], &mut [f64]),
+    q0: &[f64x4],
+    q: &mut [f64x4],
     y: &mut [f64],
 ) {
-    let inputs: Vec<Input> = u
-        .iter()
-        .enumerate()
-        .filter(|(_, &ui)| ui != 0.0)
-        .map(|(i, &ui)| Input {
-            re: &b.g_re[i],
-            im: &b.g_im[i],
-            u: ui,
-        })
+    let g: Vec<(usize, f64x4)> = (0..shape.inputs)
+        .filter(|&i| u[i] != 0.0)
+        .map(|i| (shape.g(i), f64x4::splat(u[i])))
         .collect();
-    let (q_re, q_im) = q;
-    for j in 0..q_re.len() {
-        let (nr, ni) = advance((b.mu_re, b.mu_im), q0, &inputs, j);
-        q_re[j] = nr;
-        q_im[j] = ni;
+    for ((k, x), z) in coef
+        .chunks_exact(shape.stride())
+        .zip(q0.chunks_exact(2))
+        .zip(q.chunks_exact_mut(2))
+    {
+        let (nr, ni) = advance(k, x, &g);
+        z[0] = nr;
+        z[1] = ni;
     }
-    for (o, yo) in y.iter_mut().enumerate() {
-        let r = Row {
-            re: &b.c_re[o],
-            imn: &b.c_imn[o],
-        };
-        *yo = output_sum(r, q_re, q_im);
-    }
+    outputs(shape, coef, q, y);
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use num_complex::Complex64;
 
     /// Deterministic pseudo-random numbers in [-1, 1).
     fn numbers(n: usize, seed: u64) -> Vec<f64> {
@@ -251,48 +229,61 @@ mod tests {
     }
 
     /// The fused step against the plain complex formula, and its outputs bit-identical to
-    /// `output_sum` of the new state, for every specialised and the generic shape.
+    /// `outputs` of the new state, for every specialised shape, the generic one, zero inputs
+    /// and partial chunks.
     #[test]
-    fn fused_step_matches_the_formula_and_output_sum() {
+    fn fused_step_matches_the_formula_and_the_output_sums() {
         for m in [0, 1, 3, 4, 5, 39, 40] {
             for ni in 0..=4 {
                 for no in 0..=3 {
-                    let v = |k: u64| numbers(m, 100 * k + 7);
-                    let (mu_re, mu_im, q0_re, q0_im) = (v(1), v(2), v(3), v(4));
-                    let g: Vec<(Vec<f64>, Vec<f64>)> = (0..ni)
-                        .map(|i| (v(10 + i as u64), v(20 + i as u64)))
-                        .collect();
-                    let c: Vec<(Vec<f64>, Vec<f64>)> = (0..no)
-                        .map(|o| (v(30 + o as u64), v(40 + o as u64)))
-                        .collect();
-                    let u = numbers(ni, 99);
-                    let unzip = |x: &[(Vec<f64>, Vec<f64>)]| -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
-                        x.iter().cloned().unzip()
-                    };
-                    let ((g_re, g_im), (c_re, c_imn)) = (unzip(&g), unzip(&c));
-                    let b = Block {
-                        mu_re: &mu_re,
-                        mu_im: &mu_im,
-                        g_re: &g_re,
-                        g_im: &g_im,
-                        c_re: &c_re,
-                        c_imn: &c_imn,
-                    };
-                    let (mut qr, mut qi, mut y) = (vec![0.0; m], vec![0.0; m], vec![0.0; no]);
-                    step(&b, &u, (&q0_re, &q0_im), (&mut qr, &mut qi), &mut y);
-                    let rows: Vec<Row> = c.iter().map(|(re, imn)| Row { re, imn }).collect();
-                    for j in 0..m {
-                        let mut z = num_complex::Complex64::new(mu_re[j], mu_im[j])
-                            * num_complex::Complex64::new(q0_re[j], q0_im[j]);
-                        for (i, (re, im)) in g.iter().enumerate() {
-                            z += num_complex::Complex64::new(re[j], im[j]) * u[i];
+                    for zero_first in [false, true] {
+                        let v = |k: u64| numbers(m, 100 * k + 7);
+                        let (mu_re, mu_im, q0_re, q0_im) = (v(1), v(2), v(3), v(4));
+                        let g_re: Vec<Vec<f64>> = (0..ni).map(|i| v(10 + i as u64)).collect();
+                        let g_im: Vec<Vec<f64>> = (0..ni).map(|i| v(20 + i as u64)).collect();
+                        let c_re: Vec<Vec<f64>> = (0..no).map(|o| v(30 + o as u64)).collect();
+                        let c_imn: Vec<Vec<f64>> = (0..no).map(|o| v(40 + o as u64)).collect();
+                        let mut u = numbers(ni, 99);
+                        if zero_first && ni > 0 {
+                            u[0] = 0.0;
                         }
-                        assert!((z.re - qr[j]).abs() < 1e-14 && (z.im - qi[j]).abs() < 1e-14);
-                    }
-                    for (o, r) in rows.iter().enumerate() {
-                        let direct: f64 = (0..m).map(|j| r.re[j] * qr[j] + r.imn[j] * qi[j]).sum();
-                        assert!((direct - y[o]).abs() < 1e-12 * (1.0 + m as f64));
-                        assert_eq!(y[o].to_bits(), output_sum(*r, &qr, &qi).to_bits());
+                        let shape = Shape {
+                            modes: m,
+                            inputs: ni,
+                            outputs: no,
+                        };
+                        let coef = pack(shape, (&mu_re, &mu_im), (&g_re, &g_im), (&c_re, &c_imn));
+                        let mut q0 = vec![f64x4::ZERO; shape.state_len()];
+                        for j in 0..m {
+                            set(&mut q0, j, q0_re[j], q0_im[j]);
+                        }
+                        let mut q = vec![f64x4::ZERO; shape.state_len()];
+                        let mut y = vec![0.0; no];
+                        step(shape, &coef, &u, &q0, &mut q, &mut y);
+                        for j in 0..m {
+                            let mut z = Complex64::new(mu_re[j], mu_im[j])
+                                * Complex64::new(q0_re[j], q0_im[j]);
+                            for i in 0..ni {
+                                z += Complex64::new(g_re[i][j], g_im[i][j]) * u[i];
+                            }
+                            let (re, im) = get(&q, j);
+                            assert!((z.re - re).abs() < 1e-14 && (z.im - im).abs() < 1e-14);
+                        }
+                        for j in m..LANES * shape.chunks() {
+                            assert_eq!(get(&q, j), (0.0, 0.0), "padding stays zero");
+                        }
+                        let mut y2 = vec![0.0; no];
+                        outputs(shape, &coef, &q, &mut y2);
+                        for o in 0..no {
+                            let direct: f64 = (0..m)
+                                .map(|j| {
+                                    let (re, im) = get(&q, j);
+                                    c_re[o][j] * re + c_imn[o][j] * im
+                                })
+                                .sum();
+                            assert!((direct - y[o]).abs() < 1e-12 * (1.0 + m as f64));
+                            assert_eq!(y[o].to_bits(), y2[o].to_bits());
+                        }
                     }
                 }
             }

@@ -426,6 +426,42 @@ fn fast_propagation_matches_the_reference_when_saturated() {
     assert!(rel < 1e-7, "relative deviation {rel:e}");
 }
 
+/// Every state, also those no output sees (annulus modes no tube pattern couples to): from
+/// an arbitrary state, the fast propagation's full physical state follows the reference's.
+#[test]
+fn fast_propagation_matches_the_reference_in_every_state() {
+    let cfg = PlantConfig {
+        u_sat: 1e6,
+        noise_rms: 0.0,
+        a0: [0.0; 3],
+        ..PlantConfig::default()
+    };
+    let mut refp = Plant::new(reference(&cfg)).unwrap();
+    let mut s = refp.state();
+    let mut seed = 12345u64;
+    for z in s.z.iter_mut() {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        *z = (seed >> 11) as f64 / (1u64 << 52) as f64 - 1.0;
+    }
+    refp.restore(&s).unwrap();
+    let mut fast = Plant::new(cfg).unwrap();
+    fast.import(&refp).unwrap();
+    let x0 = refp.physical_state();
+    let rel = |a: &DVector<f64>, b: &DVector<f64>| (a - b).norm() / b.norm();
+    assert!(rel(&fast.physical_state(), &x0) < 1e-10, "round trip");
+    for _ in 0..200 {
+        refp.step(&[0.0; 6], H).unwrap();
+        fast.step(&[0.0; 6], H).unwrap();
+    }
+    let (xf, xr) = (fast.physical_state(), refp.physical_state());
+    assert!(rel(&xr, &x0) > 1e-3, "the state moved");
+    let worst = rel(&xf, &xr);
+    println!("200 steps from a random state: |x_fast - x_ref| / |x_ref| = {worst:.2e}");
+    assert!(worst < 1e-8, "relative deviation {worst:e}");
+}
+
 #[test]
 fn asymmetric_rig_uses_the_reference_and_grows_at_its_eigenvalues() {
     let mut rig = RigParams::hot();

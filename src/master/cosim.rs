@@ -270,64 +270,90 @@ struct Slot {
 /// Batched reads (or writes) of several variables, one FMI call per instance and type.
 #[derive(Debug, Default, Clone)]
 struct Batch {
-    /// (instance, type, value references, positions in the value buffer).
-    groups: Vec<(usize, VarType, Vec<u32>, Vec<usize>)>,
+    groups: Vec<Group>,
+}
+
+/// The variables of one instance and type in a [`Batch`].
+#[derive(Debug, Clone)]
+struct Group {
+    inst: usize,
+    ty: VarType,
+    vrs: Vec<u32>,
+    /// Positions in the value buffer.
+    pos: Vec<usize>,
+    /// Reused for the Real values, so that an exchange does not allocate.
+    reals: Vec<f64>,
 }
 
 impl Batch {
     fn new(slots: &[Slot]) -> Batch {
-        let mut groups: Vec<(usize, VarType, Vec<u32>, Vec<usize>)> = Vec::new();
+        let mut groups: Vec<Group> = Vec::new();
         for (pos, s) in slots.iter().enumerate() {
             let ty = match s.ty {
                 VarType::Enumeration => VarType::Integer,
                 t => t,
             };
-            match groups.iter_mut().find(|g| g.0 == s.inst && g.1 == ty) {
+            match groups.iter_mut().find(|g| g.inst == s.inst && g.ty == ty) {
                 Some(g) => {
-                    g.2.push(s.vr);
-                    g.3.push(pos);
+                    g.vrs.push(s.vr);
+                    g.pos.push(pos);
+                    g.reals.push(0.0);
                 }
-                None => groups.push((s.inst, ty, vec![s.vr], vec![pos])),
+                None => groups.push(Group {
+                    inst: s.inst,
+                    ty,
+                    vrs: vec![s.vr],
+                    pos: vec![pos],
+                    reals: vec![0.0],
+                }),
             }
         }
         Batch { groups }
     }
 
-    fn read(&self, instances: &mut [Instance], out: &mut [f64]) -> Result<()> {
-        for (inst, ty, vrs, pos) in &self.groups {
-            let i = &mut instances[*inst];
-            let vals: Vec<f64> = match ty {
-                VarType::Real => i.get_real(vrs)?,
-                VarType::Integer => i.get_integer(vrs)?.into_iter().map(f64::from).collect(),
-                VarType::Boolean => i
-                    .get_boolean(vrs)?
-                    .into_iter()
-                    .map(|b| if b { 1.0 } else { 0.0 })
-                    .collect(),
+    fn read(&mut self, instances: &mut [Instance], out: &mut [f64]) -> Result<()> {
+        for g in &mut self.groups {
+            let i = &mut instances[g.inst];
+            match g.ty {
+                VarType::Real => {
+                    i.get_real_into(&g.vrs, &mut g.reals)?;
+                    for (&p, &v) in g.pos.iter().zip(&g.reals) {
+                        out[p] = v;
+                    }
+                }
+                VarType::Integer => {
+                    for (&p, v) in g.pos.iter().zip(i.get_integer(&g.vrs)?) {
+                        out[p] = f64::from(v);
+                    }
+                }
+                VarType::Boolean => {
+                    for (&p, b) in g.pos.iter().zip(i.get_boolean(&g.vrs)?) {
+                        out[p] = if b { 1.0 } else { 0.0 };
+                    }
+                }
                 VarType::String | VarType::Enumeration => unreachable!("checked at resolution"),
-            };
-            for (p, v) in pos.iter().zip(vals) {
-                out[*p] = v;
             }
         }
         Ok(())
     }
 
-    fn write(&self, instances: &mut [Instance], values: &[f64]) -> Result<()> {
-        for (inst, ty, vrs, pos) in &self.groups {
-            let i = &mut instances[*inst];
-            match ty {
+    fn write(&mut self, instances: &mut [Instance], values: &[f64]) -> Result<()> {
+        for g in &mut self.groups {
+            let i = &mut instances[g.inst];
+            match g.ty {
                 VarType::Real => {
-                    let v: Vec<f64> = pos.iter().map(|&p| values[p]).collect();
-                    i.set_real(vrs, &v)?
+                    for (r, &p) in g.reals.iter_mut().zip(&g.pos) {
+                        *r = values[p];
+                    }
+                    i.set_real(&g.vrs, &g.reals)?
                 }
                 VarType::Integer => {
-                    let v: Vec<i32> = pos.iter().map(|&p| values[p] as i32).collect();
-                    i.set_integer(vrs, &v)?
+                    let v: Vec<i32> = g.pos.iter().map(|&p| values[p] as i32).collect();
+                    i.set_integer(&g.vrs, &v)?
                 }
                 VarType::Boolean => {
-                    let v: Vec<bool> = pos.iter().map(|&p| values[p] != 0.0).collect();
-                    i.set_boolean(vrs, &v)?
+                    let v: Vec<bool> = g.pos.iter().map(|&p| values[p] != 0.0).collect();
+                    i.set_boolean(&g.vrs, &v)?
                 }
                 VarType::String | VarType::Enumeration => unreachable!("checked at resolution"),
             }

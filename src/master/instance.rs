@@ -12,7 +12,7 @@ use super::Fmu;
 use rijke_fmi2::types::*;
 use std::ffi::{c_char, c_int, c_void, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 
 /// One message logged by an FMU.
@@ -43,6 +43,9 @@ pub struct InstanceOptions {
 struct LogEnv {
     sink: Option<LogSink>,
     recent: Mutex<Vec<(Option<fmi2Status>, String)>>,
+    /// Whether `recent` may hold messages (set under its lock), so that the calls of a
+    /// silent FMU skip the lock.
+    pending: AtomicBool,
 }
 
 /// Messages kept per call at most (a chatty FMU must not grow memory without bound).
@@ -103,6 +106,7 @@ pub unsafe extern "C" fn rijke_master_log_message(
             if recent.len() < MAX_RECENT {
                 recent.push((record.status, record.message.clone()));
             }
+            env.pending.store(true, Ordering::Release);
         }
         if let Some(sink) = &env.sink {
             sink(&record);
@@ -169,6 +173,7 @@ impl Instance {
         let log_env = Box::new(LogEnv {
             sink: options.sink,
             recent: Mutex::new(Vec::new()),
+            pending: AtomicBool::new(false),
         });
         let callbacks = Box::new(fmi2CallbackFunctions {
             logger: Some(rijke_master_logger),
@@ -247,11 +252,16 @@ impl Instance {
     }
 
     fn clear_messages(&self) {
-        self.log_env
+        if !self.log_env.pending.load(Ordering::Acquire) {
+            return;
+        }
+        let mut recent = self
+            .log_env
             .recent
             .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .clear();
+            .unwrap_or_else(|e| e.into_inner());
+        recent.clear();
+        self.log_env.pending.store(false, Ordering::Release);
     }
 
     /// The messages logged since the last call: those with status >= Warning if any, else all.
@@ -723,6 +733,7 @@ mod tests {
                 g.lock().unwrap().push(r.clone())
             })),
             recent: Mutex::new(Vec::new()),
+            pending: AtomicBool::new(false),
         });
         (env, got)
     }
@@ -764,6 +775,7 @@ mod tests {
         let env = Box::new(LogEnv {
             sink: Some(Arc::new(|_: &LogRecord| panic!("sink panics"))),
             recent: Mutex::new(Vec::new()),
+            pending: AtomicBool::new(false),
         });
         let msg = CString::new("hello").unwrap();
         // SAFETY: a live LogEnv, NULL or valid strings.

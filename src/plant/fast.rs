@@ -233,6 +233,57 @@ impl Modal {
         }
     }
 
+    /// Block-diagonal union of modal blocks without inputs, outputs and feeders.
+    fn merge(parts: Vec<Modal>) -> Modal {
+        let n: usize = parts.iter().map(|m| m.v.nrows()).sum();
+        let m: usize = parts.iter().map(|m| m.lam.len()).sum();
+        let zero = Complex64::new(0.0, 0.0);
+        let mut v = DMatrix::from_element(n, m, zero);
+        let mut vinv = DMatrix::from_element(m, n, zero);
+        let (mut r, mut c) = (0, 0);
+        let mut modes = Vec::new();
+        for p in &parts {
+            let (pn, pm) = (p.v.nrows(), p.lam.len());
+            v.view_mut((r, c), (pn, pm)).copy_from(&p.v);
+            vinv.view_mut((c, r), (pm, pn)).copy_from(&p.vinv);
+            modes.extend((0..pm).map(|j| p.mode(j)));
+            r += pn;
+            c += pm;
+        }
+        let dts: Vec<f64> = parts[0].steps.iter().map(|s| s.dt).collect();
+        let shape = kernel::Shape {
+            modes: m,
+            inputs: 0,
+            outputs: 0,
+        };
+        let mut merged = Modal {
+            lam: parts.iter().flat_map(|p| p.lam.clone()).collect(),
+            v,
+            vinv,
+            vinv_b: DMatrix::from_element(m, 0, zero),
+            weight: parts.iter().flat_map(|p| p.weight.clone()).collect(),
+            c_re: Vec::new(),
+            c_imn: Vec::new(),
+            feed: None,
+            steps: Vec::new(),
+            shape,
+            q: vec![f64x4::ZERO; shape.state_len()],
+            y: Vec::new(),
+            prev: ModalPrev {
+                q: vec![f64x4::ZERO; shape.state_len()],
+                y: Vec::new(),
+            },
+        };
+        for (j, (re, im)) in modes.into_iter().enumerate() {
+            kernel::set(&mut merged.q, j, re, im);
+        }
+        // The same discretisations in the same cache order as every other unit.
+        for dt in dts {
+            merged.discretised(dt);
+        }
+        merged
+    }
+
     /// `Y~_j x_F` for mode `j`.
     fn feed_term(&self, j: usize, xf: &DVector<f64>) -> Complex64 {
         match &self.feed {
@@ -277,7 +328,6 @@ struct Dense {
     steps: Vec<(f64, DMatrix<f64>, DMatrix<f64>)>,
     x: DVector<f64>,
     scratch: DVector<f64>,
-    u: DVector<f64>,
 }
 
 impl Dense {
@@ -303,10 +353,20 @@ impl Dense {
     fn step(&mut self, u: &[f64], dt: f64) {
         let k = self.discretised(dt);
         let (_, phi, gamma) = &self.steps[k];
-        self.u.copy_from_slice(u);
-        self.scratch.gemv(1.0, phi, &self.x, 0.0);
-        if !u.is_empty() {
-            self.scratch.gemv(1.0, gamma, &self.u, 1.0);
+        let n = self.x.len();
+        if n == 0 {
+            return;
+        }
+        // Column by column over the column-major slices (vectorises; gemv's generic path on
+        // these 7 x 7 blocks does not). The previous state stays in `scratch` for an undo.
+        let y = self.scratch.as_mut_slice();
+        y.fill(0.0);
+        let cols = phi.as_slice().chunks_exact(n).zip(self.x.iter());
+        let inputs = gamma.as_slice().chunks_exact(n).zip(u.iter());
+        for (col, &xj) in cols.chain(inputs) {
+            for (yi, &a) in y.iter_mut().zip(col) {
+                *yi += a * xj;
+            }
         }
         std::mem::swap(&mut self.x, &mut self.scratch);
     }
@@ -358,6 +418,77 @@ impl Unit {
             Kind::Dense(d) => d.x.len(),
         }
     }
+
+    /// A modal unit that nothing drives and nothing reads (an annulus mode no tube pattern
+    /// couples to): only its own decay.
+    fn is_isolated(&self) -> bool {
+        self.inputs.is_empty()
+            && self.outputs.is_empty()
+            && matches!(&self.kind, Kind::Modal(m) if m.feed.is_none())
+    }
+
+    /// One unit of isolated units (block-diagonal), so that they cost one kernel call per
+    /// step instead of one each.
+    fn merge_isolated(parts: Vec<Unit>) -> Unit {
+        let states: Vec<usize> = parts.iter().flat_map(|u| u.states.clone()).collect();
+        let n = states.len();
+        let mut a = DMatrix::zeros(n, n);
+        let mut off = 0;
+        let mut modals = Vec::new();
+        let (mut cond, mut residual) = (0.0f64, 0.0f64);
+        for u in parts {
+            let k = u.states.len();
+            a.view_mut((off, off), (k, k)).copy_from(&u.a);
+            off += k;
+            cond = cond.max(u.cond);
+            residual = residual.max(u.residual);
+            if let Kind::Modal(m) = u.kind {
+                modals.push(*m);
+            }
+        }
+        Unit {
+            span: states.clone(),
+            states,
+            inputs: Vec::new(),
+            outputs: Vec::new(),
+            a,
+            c: DMatrix::zeros(0, n),
+            cond,
+            residual,
+            kind: Kind::Modal(Box::new(Modal::merge(modals))),
+            u: Vec::new(),
+        }
+    }
+}
+
+/// Replaces the isolated units by one (placed last) and renumbers the references to units.
+fn merge_isolated_units(units: Vec<Unit>, owner: &mut [(usize, usize)]) -> Vec<Unit> {
+    if units.iter().filter(|u| u.is_isolated()).count() < 2 {
+        return units;
+    }
+    let mut keep = Vec::new();
+    let mut isolated = Vec::new();
+    let mut new_index = vec![usize::MAX; units.len()];
+    for (i, u) in units.into_iter().enumerate() {
+        if u.is_isolated() {
+            isolated.push(u);
+        } else {
+            new_index[i] = keep.len();
+            keep.push(u);
+        }
+    }
+    for o in owner.iter_mut() {
+        o.0 = new_index[o.0];
+    }
+    for u in &mut keep {
+        if let Kind::Modal(m) = &mut u.kind {
+            if let Some(f) = &mut m.feed {
+                f.unit = new_index[f.unit];
+            }
+        }
+    }
+    keep.push(Unit::merge_isolated(isolated));
+    keep
 }
 
 /// Per-unit numbers for reports.
@@ -603,6 +734,7 @@ impl FastPropagator {
         if let Some(o) = owner.iter().position(|o| o.0 == usize::MAX) {
             return Err(format!("pattern output {o} is not inside one unit"));
         }
+        let units = merge_isolated_units(units, &mut owner);
         let mut p = FastPropagator {
             units,
             basis: t,
@@ -757,7 +889,6 @@ impl FastPropagator {
                 let mut d = Dense {
                     x: DVector::zeros(ns),
                     scratch: DVector::zeros(ns),
-                    u: DVector::zeros(b.ncols()),
                     a: a.clone(),
                     b: b.clone(),
                     c: c.clone(),

@@ -3,18 +3,19 @@
 //! and `.venv` with numpy, scipy and fmpy: `bash scripts/python-env.sh`).
 
 use rijke::control::design::design;
-use rijke::experiment::scenario::{Scenario, STEP};
+use rijke::experiment::scenario::{run_in_process, Scenario, STEP};
 use rijke::experiment::through_master;
 use rijke::lti::c2d::c2d_zoh;
 use rijke::lti::eig::eigenvalues;
 use rijke::master::{Fmu, InstanceOptions};
-use rijke::plant::{Plant, PlantConfig};
+use rijke::plant::{Plant, PlantConfig, Propagation};
 use rijke::rig::symmetry::eigenvalues_by_symmetry;
 use rijke::rig::{network, RigParams};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
+use wide::f64x4;
 
 fn python() -> String {
     std::env::var("RIJKE_PYTHON").unwrap_or_else(|_| {
@@ -65,6 +66,40 @@ fn rss_kib() -> f64 {
         .and_then(|x| x.parse().ok())
         .unwrap_or(0.0);
     pages * 4.0
+}
+
+/// Multiply-add throughput of this build's SIMD (the kernel's `wide::f64x4` operations, no
+/// FMA): 8 independent chains, so latency does not limit it. GFLOP/s.
+fn peak_gflops() -> f64 {
+    let n = 20_000_000u64;
+    let mut acc = [f64x4::splat(1.0); 8];
+    let (m, a) = (f64x4::splat(0.999_999_9), f64x4::splat(1e-9));
+    let t = Instant::now();
+    for _ in 0..n {
+        for x in acc.iter_mut() {
+            *x = *x * m + a;
+        }
+    }
+    let s: f64 = acc.iter().map(|x| x.to_array().iter().sum::<f64>()).sum();
+    std::hint::black_box(s);
+    (n * 8 * 4 * 2) as f64 / t.elapsed().as_secs_f64() * 1e-9
+}
+
+/// Read bandwidth over a working set of `bytes` (cache-resident like the step's), GB/s.
+fn read_gbps(bytes: usize) -> f64 {
+    let v = vec![f64x4::splat(1.0); bytes.div_ceil(32)];
+    let reps = (4_000_000_000 / bytes.max(1)).max(1);
+    let t = Instant::now();
+    let mut acc = [f64x4::ZERO; 4];
+    for _ in 0..reps {
+        for c in std::hint::black_box(&v).chunks_exact(4) {
+            for (a, x) in acc.iter_mut().zip(c) {
+                *a += *x;
+            }
+        }
+    }
+    std::hint::black_box(acc);
+    (reps * v.len() / 4 * 4 * 32) as f64 / t.elapsed().as_secs_f64() * 1e-9
 }
 
 fn row(name: &str, value: String, ratio: String) {
@@ -143,11 +178,31 @@ fn main() {
         format!("{us_lib:.2} us"),
         format!("layer overhead {:.2} us", us_step - us_lib),
     );
-    let flops = lib.flops_per_step(false, true).unwrap_or(0);
+    // The limit of the formulation on this machine: its operation count at the SIMD
+    // multiply-add peak, or the bytes it must read at the cache bandwidth, whichever is slower.
+    let flops = lib.flops_per_step(true, true).unwrap_or(0);
+    let bytes = lib.bytes_per_step().unwrap_or(0);
+    let (peak, bw) = (peak_gflops(), read_gbps(bytes));
+    let limit_us = (flops as f64 / (peak * 1e3)).max(bytes as f64 / (bw * 1e3));
     row(
-        "  minimum flops per step of the formulation",
+        "  minimum flops per step of the formulation (saturated)",
         format!("{flops}"),
         format!("{:.2} GFLOP/s achieved", flops as f64 / (us_step * 1e3)),
+    );
+    row(
+        "  bytes read per step (coefficients + states)",
+        format!("{:.1} kB", bytes as f64 / 1e3),
+        format!("{:.1} GB/s achieved", bytes as f64 / (us_step * 1e3)),
+    );
+    row(
+        "  machine: SIMD mul+add peak / read bandwidth (same size)",
+        format!("{peak:.1} GFLOP/s"),
+        format!("{bw:.0} GB/s"),
+    );
+    row(
+        "  limit per step = max(flops / peak, bytes / bandwidth)",
+        format!("{limit_us:.2} us"),
+        format!("doStep at {:.1}x the limit", us_step / limit_us),
     );
 
     // 2. Memory per plant instance.
@@ -174,6 +229,36 @@ fn main() {
         "closed loop through rijke::master (15 s)",
         format!("{wall:.2} s wall"),
         format!("{rtf:.1}x real time"),
+    );
+
+    // Accuracy of the fast path: the same closed loop in process with the exact reference
+    // propagation (0 to 5 s: growth into saturation, cos 6 control from 4 s).
+    let mut short = Scenario::simulation();
+    short.stop = 5.0;
+    let nominal = design(&RigParams::hot()).unwrap();
+    let t = Instant::now();
+    let fast_tr = run_in_process(&short, &nominal).unwrap();
+    let t_fast = t.elapsed().as_secs_f64();
+    short.plant.propagation = Propagation::Reference;
+    let t = Instant::now();
+    let ref_tr = run_in_process(&short, &nominal).unwrap();
+    let t_ref = t.elapsed().as_secs_f64();
+    let scale = ref_tr.p3.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let worst = fast_tr
+        .p3
+        .iter()
+        .zip(&ref_tr.p3)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f64, f64::max);
+    row(
+        "fast vs exact reference propagation, closed loop 0-5 s",
+        format!("{:.1e} rel", worst / scale),
+        format!("max |dp_mic3| {worst:.1e} Pa"),
+    );
+    row(
+        "  same loop in process: reference / fast propagation",
+        format!("{:.1}x / {:.0}x rt", 5.0 / t_ref, 5.0 / t_fast),
+        format!("fast {:.0}x faster", t_ref / t_fast),
     );
 
     // 4. The same closed loop stepped by fmpy.

@@ -75,15 +75,13 @@ pub fn run_in_process(sc: &Scenario, design: &Design) -> Result<Trace, String> {
     for (i, t) in sc.t_on.iter().enumerate() {
         ctl.set(i, t.is_some(), t.unwrap_or(f64::INFINITY));
     }
-    let e = crate::rig::modal::CONTROLLED.map(crate::rig::modal::mic_basis);
     let mut v = [0.0; 6];
     let mut tr = Trace::default();
     for k in 0..sc.steps() {
         let t = sc.start + k as f64 * STEP;
         let p = *plant.p_mic();
         if t >= -1e-12 {
-            let pv = nalgebra::DVector::from_row_slice(&p);
-            tr.push(t, p[2], [e[0].dot(&pv), e[1].dot(&pv), e[2].dot(&pv)]);
+            tr.push(t, p[2], plant.modal_pressures());
         }
         let next = ctl.step(t, &p);
         plant.step(&v, STEP)?;

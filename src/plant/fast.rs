@@ -38,6 +38,8 @@ use wide::f64x4;
 const COUPLING_TOL: f64 = 1e-11;
 /// Eigenvector matrices with a larger 2-norm condition number use the dense fallback.
 pub const MAX_COND: f64 = 1e6;
+/// Doubles per packed SIMD vector.
+const LANES_F64: usize = kernel::LANES;
 /// Discretisations kept per unit (the nominal step first).
 const CACHE: usize = 4;
 
@@ -1197,6 +1199,26 @@ impl FastPropagator {
             }
         }
         self.refresh_outputs();
+    }
+
+    /// Bytes one internal step must read: every unit's coefficients and state (modal: the
+    /// packed coefficient and state vectors and the feeder rows; dense: Phi, Gamma, C, x).
+    pub fn bytes_per_step(&self) -> usize {
+        let f64s: usize = self
+            .units
+            .iter()
+            .map(|u| match &u.kind {
+                Kind::Modal(m) => {
+                    let feed = m
+                        .feed
+                        .as_ref()
+                        .map_or(0, |f| f.c_feed.iter().map(Vec::len).sum::<usize>());
+                    LANES_F64 * (m.steps[0].coef.len() + m.q.len()) + feed
+                }
+                Kind::Dense(d) => d.a.len() + d.b.len() + d.c.len() + d.x.len(),
+            })
+            .sum();
+        8 * f64s
     }
 
     /// Operation count of one step with `active` inputs per unit among those it has: the

@@ -142,6 +142,14 @@ impl Plant {
         }
     }
 
+    /// Bytes read per internal step by the fast formulation (`None` for the reference).
+    pub fn bytes_per_step(&self) -> Option<usize> {
+        match &self.engine {
+            Engine::Fast(f) => Some(f.bytes_per_step()),
+            Engine::Reference(_) => None,
+        }
+    }
+
     /// The state in the network's own coordinates (`network::build` state order).
     pub fn physical_state(&self) -> DVector<f64> {
         match &self.engine {

@@ -69,10 +69,10 @@ fn rss_kib() -> f64 {
 }
 
 /// Multiply-add throughput of this build's SIMD (the kernel's `wide::f64x4` operations, no
-/// FMA): 8 independent chains, so latency does not limit it. GFLOP/s.
-fn peak_gflops() -> f64 {
-    let n = 20_000_000u64;
-    let mut acc = [f64x4::splat(1.0); 8];
+/// FMA) with `C` independent chains, GFLOP/s.
+fn mul_add_gflops<const C: usize>() -> f64 {
+    let n = 10_000_000u64;
+    let mut acc = [f64x4::splat(1.0); C];
     let (m, a) = (f64x4::splat(0.999_999_9), f64x4::splat(1e-9));
     let t = Instant::now();
     for _ in 0..n {
@@ -82,24 +82,47 @@ fn peak_gflops() -> f64 {
     }
     let s: f64 = acc.iter().map(|x| x.to_array().iter().sum::<f64>()).sum();
     std::hint::black_box(s);
-    (n * 8 * 4 * 2) as f64 / t.elapsed().as_secs_f64() * 1e-9
+    (n * C as u64 * 4 * 2) as f64 / t.elapsed().as_secs_f64() * 1e-9
 }
 
-/// Read bandwidth over a working set of `bytes` (cache-resident like the step's), GB/s.
-fn read_gbps(bytes: usize) -> f64 {
-    let v = vec![f64x4::splat(1.0); bytes.div_ceil(32)];
-    let reps = (4_000_000_000 / bytes.max(1)).max(1);
+/// The machine's best: the code generated for a chain count decides whether latency or
+/// throughput limits it (measured here: 10 to 29 GFLOP/s), and the other core's load varies.
+fn peak_gflops() -> f64 {
+    (0..3)
+        .flat_map(|_| {
+            [
+                mul_add_gflops::<4>(),
+                mul_add_gflops::<6>(),
+                mul_add_gflops::<8>(),
+                mul_add_gflops::<12>(),
+                mul_add_gflops::<16>(),
+            ]
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Read bandwidth over a working set of `bytes` (cache-resident like the step's) with `C`
+/// accumulators, GB/s.
+fn read_gbps_with<const C: usize>(bytes: usize) -> f64 {
+    let v = vec![f64x4::splat(1.0); bytes.div_ceil(32).max(C)];
+    let reps = (2_000_000_000 / bytes.max(1)).max(1);
     let t = Instant::now();
-    let mut acc = [f64x4::ZERO; 4];
+    let mut acc = [f64x4::ZERO; C];
     for _ in 0..reps {
-        for c in std::hint::black_box(&v).chunks_exact(4) {
+        for c in std::hint::black_box(&v).chunks_exact(C) {
             for (a, x) in acc.iter_mut().zip(c) {
                 *a += *x;
             }
         }
     }
     std::hint::black_box(acc);
-    (reps * v.len() / 4 * 4 * 32) as f64 / t.elapsed().as_secs_f64() * 1e-9
+    (reps * (v.len() / C) * C * 32) as f64 / t.elapsed().as_secs_f64() * 1e-9
+}
+
+fn read_gbps(bytes: usize) -> f64 {
+    (0..3)
+        .flat_map(|_| [read_gbps_with::<4>(bytes), read_gbps_with::<8>(bytes)])
+        .fold(0.0, f64::max)
 }
 
 fn row(name: &str, value: String, ratio: String) {

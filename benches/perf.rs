@@ -423,25 +423,46 @@ fn main() {
     );
     let mut asym = RigParams::hot();
     asym.tubes[0].lt *= 1.01;
-    let t = Instant::now();
-    let mut ap = Plant::new(PlantConfig {
+    let asym_cfg = PlantConfig {
         rig: asym,
         ..PlantConfig::default()
-    })
-    .unwrap();
-    let build = t.elapsed().as_secs_f64();
-    let t = Instant::now();
-    for _ in 0..1024 {
-        ap.step(&[0.0; 6], STEP).unwrap();
-    }
-    let us_asym = t.elapsed().as_secs_f64() / 1024.0 * 1e6;
+    };
+    let time_asym = |cfg: PlantConfig, steps: usize| {
+        let t = Instant::now();
+        let mut ap = Plant::new(cfg).unwrap();
+        let build = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        for _ in 0..steps {
+            ap.step(&[0.0; 6], STEP).unwrap();
+        }
+        let us = t.elapsed().as_secs_f64() / steps as f64 * 1e6;
+        (ap.propagation(), ap.component_sizes(), build, us)
+    };
+    let (prop, sizes, build, us_asym) = time_asym(asym_cfg.clone(), 8192);
+    let largest = sizes.iter().max().copied().unwrap_or(0);
     row(
-        "asymmetric rig (tube 1 Lt +1 %): plant step (exact, dense)",
+        &format!("asymmetric rig (tube 1 Lt +1 %): plant step ({prop:?}, unit {largest})"),
         format!("{us_asym:.1} us"),
         format!(
             "build {:.0} ms; {:.1}x symmetric",
             build * 1e3,
             us_asym / us_step
+        ),
+    );
+    let (_, _, build_r, us_ref) = time_asym(
+        PlantConfig {
+            propagation: Propagation::Reference,
+            ..asym_cfg
+        },
+        1024,
+    );
+    row(
+        "  same rig, exact reference propagation (dense exponentials)",
+        format!("{us_ref:.1} us"),
+        format!(
+            "build {:.0} ms; fast {:.0}x faster",
+            build_r * 1e3,
+            us_ref / us_asym
         ),
     );
 }

@@ -32,6 +32,39 @@ pub fn eigen(a: &DMatrix<f64>) -> Result<(Vec<Complex64>, DMatrix<Complex64>), S
     Ok((vals, vecs))
 }
 
+fn to_faer_c(a: &DMatrix<Complex64>) -> faer::Mat<faer::c64> {
+    faer::Mat::from_fn(a.nrows(), a.ncols(), |i, j| {
+        let z = a[(i, j)];
+        faer::c64::new(z.re, z.im)
+    })
+}
+
+/// Singular values of a complex matrix (faer: nalgebra's complex SVD takes seconds on the
+/// 500-state units of an asymmetric rig).
+pub fn singular_values_c(a: &DMatrix<Complex64>) -> Result<Vec<f64>, String> {
+    if a.nrows() == 0 || a.ncols() == 0 {
+        return Ok(vec![]);
+    }
+    to_faer_c(a)
+        .singular_values()
+        .map_err(|e| format!("singular value iteration failed: {e:?}"))
+}
+
+/// Inverse of a square complex matrix (LU with partial pivoting); `None` if it is singular
+/// to working precision (a non-finite entry).
+pub fn inverse_c(a: &DMatrix<Complex64>) -> Option<DMatrix<Complex64>> {
+    use faer::linalg::solvers::DenseSolveCore;
+    let n = a.nrows();
+    let inv = to_faer_c(a).partial_piv_lu().inverse();
+    let out = DMatrix::from_fn(n, n, |i, j| {
+        let z = inv[(i, j)];
+        Complex64::new(z.re, z.im)
+    });
+    out.iter()
+        .all(|z| z.re.is_finite() && z.im.is_finite())
+        .then_some(out)
+}
+
 /// Sorts eigenvalues by imaginary part then real part (a stable, readable order).
 pub fn sort_by_frequency(ev: &mut [Complex64]) {
     ev.sort_by(|a, b| {

@@ -7,8 +7,9 @@ use std::f64::consts::PI;
 /// How the linear network is propagated over a step (both exact for held inputs).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Propagation {
-    /// Per symmetry block in modal coordinates (`super::fast`); an asymmetric rig, where no
-    /// pattern decomposition applies, uses `Reference`.
+    /// Per decoupled unit in modal coordinates (`super::fast`). On an asymmetric rig the
+    /// coupled tube patterns form larger units; a rig whose units do not decouple from the
+    /// speaker states uses `Reference`.
     #[default]
     Fast,
     /// Dense matrix exponentials of the decoupled components (`super::exact`).

@@ -134,6 +134,15 @@ pub struct Propagator {
 impl Propagator {
     /// Decomposes `net` and prepares the discretisation for the step `dt`.
     pub fn new(net: &Network, dt: f64) -> Self {
+        let mut p = Self::undiscretised(net);
+        for c in p.comps.iter_mut() {
+            c.discretised(dt);
+        }
+        p
+    }
+
+    /// The decomposition only (components, basis, outputs): no step prepared yet.
+    pub fn undiscretised(net: &Network) -> Self {
         let ss = &net.ss;
         let n = ss.order();
         let t = symmetry_basis(net);
@@ -215,18 +224,14 @@ impl Propagator {
             .map(|c| DVector::zeros(c.inputs.len()))
             .collect();
         let scratch_z = comps.iter().map(|c| DVector::zeros(c.n)).collect();
-        let mut p = Propagator {
+        Propagator {
             comps,
             basis,
             c_rows,
             d: ss.d.clone(),
             scratch_u,
             scratch_z,
-        };
-        for c in p.comps.iter_mut() {
-            c.discretised(dt);
         }
-        p
     }
 
     /// Sizes of the components (for reports).

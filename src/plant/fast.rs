@@ -1,5 +1,6 @@
-//! Fast exact propagation of the symmetric rig's linear network: per symmetry block, in
-//! modal coordinates.
+//! Fast exact propagation of the rig's linear network: per symmetry block, in modal
+//! coordinates. (Per-tube parameters couple tube patterns; their common closure is then one
+//! unit, propagated the same way.)
 //!
 //! In the symmetry coordinates of [`super::exact`] (a real DFT over the tubes and over the
 //! speakers) each tube pattern `b` couples only to its annulus modes and, feed-forward, to
@@ -24,7 +25,7 @@ use super::exact::{speaker_patterns, symmetry_basis, tube_pattern_columns};
 use super::kernel;
 use crate::lti::c2d::c2d_zoh;
 use crate::lti::connect::{sparse_left, sparse_right};
-use crate::lti::eig::eigen;
+use crate::lti::eig::{eigen, inverse_c, singular_values_c};
 use crate::lti::StateSpace;
 use crate::rig::modal::{act_basis, mic_basis, tube_patterns};
 use crate::rig::network::{self, Network};
@@ -399,8 +400,6 @@ struct UnitSpec {
 struct Unit {
     /// Its states as columns of the symmetry basis.
     states: Vec<usize>,
-    /// Its own states and those of its feeder (the span of `a`, `c`).
-    span: Vec<usize>,
     /// Pattern input channels reaching it, and the pattern outputs it owns.
     inputs: Vec<usize>,
     outputs: Vec<usize>,
@@ -449,7 +448,6 @@ impl Unit {
             }
         }
         Unit {
-            span: states.clone(),
             states,
             inputs: Vec::new(),
             outputs: Vec::new(),
@@ -640,8 +638,14 @@ impl FastPropagator {
         let mut feeders: Vec<Vec<usize>> = Vec::new();
         let mut specs: Vec<(Vec<usize>, Option<usize>)> = Vec::new();
         let mut covered = vec![false; n];
+        let mut closures: Vec<Vec<usize>> = Vec::new();
         for seed in tube_pattern_columns(net) {
             let s = closure(&seed);
+            // An asymmetric rig couples tube patterns: their common closure is one unit.
+            if closures.contains(&s) {
+                continue;
+            }
+            closures.push(s.clone());
             let mut is_seed = vec![false; n];
             for &i in &seed {
                 is_seed[i] = true;
@@ -774,7 +778,7 @@ impl FastPropagator {
                 vecs.column_mut(j).unscale_mut(nrm);
             }
         }
-        let sv = vecs.clone().svd(false, false).singular_values;
+        let sv = singular_values_c(&vecs)?;
         let smin = sv.iter().fold(f64::INFINITY, |m, &v| m.min(v));
         let smax = sv.iter().fold(0.0f64, |m, &v| m.max(v));
         let cond = if smin > 0.0 {
@@ -782,13 +786,21 @@ impl FastPropagator {
         } else {
             f64::INFINITY
         };
-        let ac = arr.map(|v| Complex64::new(v, 0.0));
-        let lam_d = DMatrix::from_diagonal(&DVector::from_vec(vals.clone()));
-        let resid = (&ac * &vecs - &vecs * lam_d).norm() / (arr.norm() * vecs.norm());
+        // A V - V Lambda with real products (A is real) and V Lambda as a column scaling.
+        let av_re = &arr * vecs.map(|z| z.re);
+        let av_im = &arr * vecs.map(|z| z.im);
+        let mut r2 = 0.0;
+        for j in 0..nr {
+            for i in 0..nr {
+                let d = Complex64::new(av_re[(i, j)], av_im[(i, j)]) - vecs[(i, j)] * vals[j];
+                r2 += d.norm_sqr();
+            }
+        }
+        let resid = r2.sqrt() / (arr.norm() * vecs.norm());
         let n_pos = vals.iter().filter(|v| v.im > 0.0).count();
         let n_neg = vals.iter().filter(|v| v.im < 0.0).count();
         let inv = if !force_dense && cond <= MAX_COND && n_pos == n_neg {
-            vecs.clone().lu().try_inverse()
+            inverse_c(&vecs)
         } else {
             None
         };
@@ -903,7 +915,6 @@ impl FastPropagator {
         Ok(Unit {
             u: vec![0.0; inputs.len()],
             states,
-            span,
             inputs,
             outputs,
             a,
@@ -1168,16 +1179,20 @@ impl FastPropagator {
         Ok(())
     }
 
-    /// The unit owning pattern output `o`: its states (symmetry-basis columns), state matrix
-    /// and its microphone-pattern output rows.
+    /// The unit owning pattern output `o`: its own states (symmetry-basis columns, without
+    /// the feeder's: an eigenvector of the unit's own block is zero there, as the feeder does
+    /// not depend on the unit), their state matrix and microphone-pattern output rows.
     /// Also the row of `o` among those rows.
-    pub(crate) fn output_unit(&self, o: usize) -> (&[usize], &DMatrix<f64>, DMatrix<f64>, usize) {
+    pub(crate) fn output_unit(&self, o: usize) -> (&[usize], DMatrix<f64>, DMatrix<f64>, usize) {
         let u = &self.units[self.owner[o].0];
+        let nr = u.states.len();
         let rows: Vec<usize> = (0..u.outputs.len())
             .filter(|&r| u.outputs[r] < POUT_U)
             .collect();
         let at = rows.iter().position(|&r| u.outputs[r] == o).unwrap_or(0);
-        (&u.span, &u.a, u.c.select_rows(&rows), at)
+        let a = u.a.view((0, 0), (nr, nr)).into_owned();
+        let c = u.c.select_rows(&rows).columns(0, nr).into_owned();
+        (&u.states, a, c, at)
     }
 
     /// Number of states in the symmetry basis.

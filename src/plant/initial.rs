@@ -112,7 +112,7 @@ pub fn initial_state_fast(cfg: &PlantConfig, fast: &mut FastPropagator) -> Resul
             .ok_or("target is no tube pattern")?;
         let (states, ac, rows, at) = fast.output_unit(o);
         let nc = ac.nrows();
-        let (vals, vecs) = eigen(ac)?;
+        let (vals, vecs) = eigen(&ac)?;
         let mut best: Option<(f64, DVector<Complex64>)> = None;
         for (j, lam) in vals.iter().enumerate() {
             if lam.im < 2.0 * PI * 50.0 {

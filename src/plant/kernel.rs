@@ -185,6 +185,10 @@ fn step_fixed<const NA: usize, const NO: usize>(
     }
 }
 
+/// Most outputs of the generic fused loop (the rig has 24 pattern outputs); beyond it, the
+/// outputs are summed in a second pass (same expressions, same bits).
+const MAX_GENERIC_OUT: usize = 32;
+
 /// Any number of inputs and outputs: the same expressions, in loops of run-time length.
 fn step_generic(
     shape: Shape,
@@ -198,6 +202,10 @@ fn step_generic(
         .filter(|&i| u[i] != 0.0)
         .map(|i| (shape.g(i), f64x4::splat(u[i])))
         .collect();
+    let fused = shape.outputs <= MAX_GENERIC_OUT;
+    let mut acc = [f64x4::ZERO; MAX_GENERIC_OUT];
+    let acc = &mut acc[..shape.outputs.min(MAX_GENERIC_OUT)];
+    let c0 = shape.c(0);
     for ((k, x), z) in coef
         .chunks_exact(shape.stride())
         .zip(q0.chunks_exact(2))
@@ -206,8 +214,19 @@ fn step_generic(
         let (nr, ni) = advance(k, x, &g);
         z[0] = nr;
         z[1] = ni;
+        if fused {
+            for (a, c) in acc.iter_mut().zip(k[c0..].chunks_exact(2)) {
+                *a += c[0] * nr + c[1] * ni;
+            }
+        }
     }
-    outputs(shape, coef, q, y);
+    if fused {
+        for (yo, a) in y.iter_mut().zip(acc.iter()) {
+            *yo = finish(*a);
+        }
+    } else {
+        outputs(shape, coef, q, y);
+    }
 }
 
 #[cfg(test)]
@@ -235,7 +254,7 @@ mod tests {
     fn fused_step_matches_the_formula_and_the_output_sums() {
         for m in [0, 1, 3, 4, 5, 39, 40] {
             for ni in 0..=4 {
-                for no in 0..=3 {
+                for no in [0, 1, 2, 3, 33] {
                     for zero_first in [false, true] {
                         let v = |k: u64| numbers(m, 100 * k + 7);
                         let (mu_re, mu_im, q0_re, q0_im) = (v(1), v(2), v(3), v(4));

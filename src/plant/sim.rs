@@ -90,12 +90,20 @@ impl Plant {
     pub fn new(cfg: PlantConfig) -> Result<Self, String> {
         cfg.validate()?;
         let net: Network = network::build(&cfg.rig, cfg.rig.speakers.gain)?;
-        let engine = if cfg.propagation == Propagation::Fast && cfg.rig.is_symmetric() {
-            let mut fast = FastPropagator::new(&net, cfg.internal_dt())?;
-            initial_state_fast(&cfg, &mut fast)?;
-            Engine::Fast(Box::new(fast))
-        } else {
-            Engine::Reference(Box::new(Reference::new(&cfg, &net)?))
+        let reference = || -> Result<Engine, String> {
+            Ok(Engine::Reference(Box::new(Reference::new(&cfg, &net)?)))
+        };
+        let engine = match cfg.propagation {
+            Propagation::Reference => reference()?,
+            Propagation::Fast => match FastPropagator::new(&net, cfg.internal_dt()) {
+                Ok(mut fast) => {
+                    initial_state_fast(&cfg, &mut fast)?;
+                    Engine::Fast(Box::new(fast))
+                }
+                // A rig whose units do not decouple is still exact by the reference.
+                Err(_) if !cfg.rig.is_symmetric() => reference()?,
+                Err(e) => return Err(e),
+            },
         };
         let noise = Noise::new(cfg.noise_seed, cfg.noise_rms, N_TUBES);
         let mut plant = Plant {
@@ -117,7 +125,8 @@ impl Plant {
         Ok(plant)
     }
 
-    /// The propagation in use (`Reference` for an asymmetric rig whatever was asked).
+    /// The propagation in use (`Reference` for an asymmetric rig the fast units do not fit,
+    /// whatever was asked).
     pub fn propagation(&self) -> Propagation {
         match self.engine {
             Engine::Reference(_) => Propagation::Reference,

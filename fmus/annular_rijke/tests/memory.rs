@@ -57,17 +57,28 @@ fn no_growth_of_resident_memory() {
     for _ in 0..20 {
         full();
     }
-    let before = rss_pages_trimmed();
+    // A plant build allocates and frees some 10 MB (eigen and SVD workspaces), so the RSS
+    // after one cycle varies by several MB with the heap's fragmentation (seen: -14 to +7
+    // MB over 200 cycles). The floor of a window of cycles does not: a leak raises it.
     let n = 200;
+    let window = 50;
     let t0 = std::time::Instant::now();
-    for _ in 0..n {
-        full();
-    }
-    let raw = (rss_pages() as i64 - before as i64) * page_size() as i64 / 1024;
-    let g2 = grow_kib(before);
+    let rss: Vec<usize> = (0..n)
+        .map(|_| {
+            full();
+            rss_pages_trimmed()
+        })
+        .collect();
+    let floor = |w: &[usize]| w.iter().copied().min().unwrap_or(0) as i64;
+    let g2 = (floor(&rss[n - window..]) - floor(&rss[..window])) * page_size() as i64 / 1024;
+    let spread = (rss.iter().max().unwrap() - rss.iter().min().unwrap()) * page_size() / 1024;
     println!(
-        "| {n} instantiate/initialize/4 steps/state round trip/reset/free cycles ({:.1} s) | RSS growth {g2} KiB after malloc_trim ({raw} KiB before) |",
+        "| {n} instantiate/initialize/4 steps/state round trip/reset/free cycles ({:.1} s) | RSS floor growth {g2} KiB from the first to the last {window} cycles (spread {spread} KiB) |",
         t0.elapsed().as_secs_f64()
     );
-    assert!(g2 < 4096, "RSS grew by {g2} KiB over {n} full cycles");
+    // A leak of 16 KiB per cycle would raise the floor by 2400 KiB.
+    assert!(
+        g2 < 1200,
+        "the RSS floor grew by {g2} KiB over {n} full cycles"
+    );
 }

@@ -308,7 +308,7 @@ fn a_failed_step_leaves_the_plant_unchanged() {
         };
         let before = bits(&p);
         let err = p.step(&[1.0; 6], h).unwrap_err();
-        assert!(err.contains("not be finite"), "{err}");
+        assert!(err.contains("not finite"), "{err}");
         let after = bits(&p);
         assert_eq!(
             after, before,

@@ -274,7 +274,8 @@ impl Plant {
             let failed_at = self.time;
             self.roll_back(&rb, undo_in_place)?;
             Err(format!(
-                "the plant state would not be finite after the step from t = {failed_at} by {h} s"
+                "the plant state is not finite after the step from t = {failed_at} by {h} s \
+                 (the step is undone)"
             ))
         };
         self.rollback = Some(rb);

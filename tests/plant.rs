@@ -515,44 +515,52 @@ fn asymmetric_rig_grows_at_its_eigenvalues() {
 }
 
 /// Per-tube parameters couple the tube patterns: the fast propagation then works on the
-/// coupled units (one of 510 states here: tube 1 on the mirror axis keeps cos and sin apart)
-/// and must still follow the exact reference, in the
-/// saturated regime with noise and voltages, outputs and full state.
+/// coupled units and must still follow the exact reference, in the saturated regime with
+/// noise and voltages, outputs and full state. Tube 1 alone (on the mirror axis) keeps cos and
+/// sin patterns apart (a unit of 510 states); tube 8 as well couples everything (890; the
+/// reference's 932-state component also exercises the initial state without speaker states,
+/// on which faer's eigen solver stalled with them).
 #[test]
 fn asymmetric_rig_fast_propagation_matches_the_reference() {
-    let mut rig = RigParams::hot();
-    // (A second perturbed tube breaks the mirror symmetry too; the fast plant then builds one
-    // unit of 890 states, but faer's eigen solver hangs on the reference's 932-state component
-    // for the initial state: a faer problem, not exercised here.)
-    rig.tubes[0].lt *= 1.01;
-    let cfg = PlantConfig {
-        rig,
-        noise_rms: 1e-3,
-        ..PlantConfig::default()
-    };
-    let mut fast = Plant::new(cfg.clone()).unwrap();
-    assert_eq!(fast.propagation(), Propagation::Fast);
-    assert!(
-        fast.component_sizes().iter().any(|&n| n > 100),
-        "patterns are coupled"
-    );
-    let mut refp = Plant::new(reference(&cfg)).unwrap();
-    let volts = |k: usize| {
-        let t = k as f64 * H;
-        [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]
-            .map(|j| 0.01 * (2.0 * std::f64::consts::PI * 560.0 * t + j).sin())
-    };
-    // Into saturation first (the limit cycle builds up within 3 s), then compared.
-    for k in 0..(3.0 / H) as usize {
-        fast.step(&volts(k), H).unwrap();
-        refp.step(&volts(k), H).unwrap();
+    let mut one = RigParams::hot();
+    one.tubes[0].lt *= 1.01;
+    let mut two = one.clone();
+    two.tubes[7].xg *= 0.98;
+    for (rig, unit) in [(one, 510), (two, 890)] {
+        let cfg = PlantConfig {
+            rig,
+            noise_rms: 1e-3,
+            ..PlantConfig::default()
+        };
+        let mut fast = Plant::new(cfg.clone()).unwrap();
+        assert_eq!(fast.propagation(), Propagation::Fast);
+        assert!(
+            fast.component_sizes().contains(&unit),
+            "{:?}",
+            fast.component_sizes()
+        );
+        let mut refp = Plant::new(reference(&cfg)).unwrap();
+        let volts = |k: usize| {
+            let t = k as f64 * H;
+            [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]
+                .map(|j| 0.01 * (2.0 * std::f64::consts::PI * 560.0 * t + j).sin())
+        };
+        // Into saturation first (the limit cycle builds up within 3 s), then compared.
+        for k in 0..(3.0 / H) as usize {
+            fast.step(&volts(k), H).unwrap();
+            refp.step(&volts(k), H).unwrap();
+        }
+        let (rel, sat) = fast_vs_reference(&mut fast, &mut refp, (0.5 / H) as usize, volts);
+        let dx =
+            (fast.physical_state() - refp.physical_state()).norm() / refp.physical_state().norm();
+        println!(
+            "asymmetric rig (unit {unit}), 3 to 3.5 s: {sat} saturated steps, \
+             max |dp| / max |p| = {rel:.2e}, state {dx:.2e}"
+        );
+        assert!(sat > 100, "the excess feedback is active");
+        assert!(rel < 1e-7, "relative deviation {rel:e}");
+        assert!(dx < 1e-7, "state deviation {dx:e}");
     }
-    let (rel, sat) = fast_vs_reference(&mut fast, &mut refp, (0.5 / H) as usize, volts);
-    let dx = (fast.physical_state() - refp.physical_state()).norm() / refp.physical_state().norm();
-    println!("asymmetric rig, 3 to 3.5 s: {sat} saturated steps, max |dp| / max |p| = {rel:.2e}, state {dx:.2e}");
-    assert!(sat > 100, "the excess feedback is active");
-    assert!(rel < 1e-7, "relative deviation {rel:e}");
-    assert!(dx < 1e-7, "state deviation {dx:e}");
 }
 
 #[test]

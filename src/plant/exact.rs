@@ -91,6 +91,9 @@ struct Component {
     n: usize,
     /// The input channels that reach it.
     inputs: Vec<usize>,
+    /// Its states other than speaker states (local indices). The speakers are driven by the
+    /// voltages alone, so the other states' eigenvectors are zero on them.
+    own: Vec<usize>,
     a: DMatrix<f64>,
     b: DMatrix<f64>,
     /// Discretisations for the step lengths in use, most recent first.
@@ -192,8 +195,10 @@ impl Propagator {
         let bmax = bt.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let mut comps = Vec::new();
         let mut off = 0;
+        let first_speaker = n - net.orders.speakers;
         for g in &groups {
             let a = at.select_rows(g).select_columns(g);
+            let own = (0..g.len()).filter(|&p| g[p] < first_speaker).collect();
             let bg = bt.select_rows(g);
             let inputs: Vec<usize> = (0..ss.n_inputs())
                 .filter(|&j| bg.column(j).iter().any(|v| v.abs() > COUPLING_TOL * bmax))
@@ -203,6 +208,7 @@ impl Propagator {
                 off,
                 n: g.len(),
                 inputs,
+                own,
                 a,
                 b,
                 cache: Vec::new(),
@@ -240,8 +246,8 @@ impl Propagator {
     }
 
     /// The state matrix of each component with its offset (for eigen-analysis).
-    pub fn components(&self) -> impl Iterator<Item = (usize, &DMatrix<f64>)> {
-        self.comps.iter().map(|c| (c.off, &c.a))
+    pub fn components(&self) -> impl Iterator<Item = (usize, &DMatrix<f64>, &[usize])> {
+        self.comps.iter().map(|c| (c.off, &c.a, c.own.as_slice()))
     }
 
     /// `z <- Phi(dt) z + Gamma(dt) u` exactly for inputs `u` held over `dt`.

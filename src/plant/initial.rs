@@ -39,8 +39,15 @@ pub fn initial_state(
             prop.output_row_dense(i, n)
         })
         .collect();
-    let comps: Vec<(usize, nalgebra::DMatrix<f64>)> =
-        prop.components().map(|(o, a)| (o, a.clone())).collect();
+    // Each component without its speaker states (feed-forward: zero in the eigenvectors of
+    // the other modes; their defective double poles also stall faer's eigen solver).
+    let comps: Vec<(Vec<usize>, nalgebra::DMatrix<f64>)> = prop
+        .components()
+        .map(|(off, a, own)| {
+            let idx = own.iter().map(|&p| off + p).collect();
+            (idx, a.select_rows(own).select_columns(own))
+        })
+        .collect();
     let mut eig_cache: Vec<Option<(Vec<Complex64>, nalgebra::DMatrix<Complex64>)>> =
         vec![None; comps.len()];
     for (target, (&a, &phi)) in CONTROLLED.iter().zip(cfg.a0.iter().zip(cfg.phase0.iter())) {
@@ -53,9 +60,9 @@ pub fn initial_state(
             .enumerate()
             .fold(DVector::zeros(n), |acc, (k, row)| acc + row * e[k]);
         let mut best: Option<(f64, usize, DVector<Complex64>)> = None;
-        for (ci, (off, ac)) in comps.iter().enumerate() {
+        for (ci, (idx, ac)) in comps.iter().enumerate() {
             let nc = ac.nrows();
-            if r.rows(*off, nc).iter().all(|v| *v == 0.0) {
+            if idx.iter().all(|&z| r[z] == 0.0) {
                 continue;
             }
             if eig_cache[ci].is_none() {
@@ -67,12 +74,12 @@ pub fn initial_state(
                     continue;
                 }
                 let w = vecs.column(j);
-                let pt: Complex64 = (0..nc).map(|i| w[i] * r[off + i]).sum();
+                let pt: Complex64 = (0..nc).map(|i| w[i] * r[idx[i]]).sum();
                 let all: f64 = rows
                     .iter()
                     .map(|row| {
                         (0..nc)
-                            .map(|i| w[i] * row[off + i])
+                            .map(|i| w[i] * row[idx[i]])
                             .sum::<Complex64>()
                             .norm_sqr()
                     })
@@ -84,7 +91,7 @@ pub fn initial_state(
                 if best.as_ref().is_none_or(|(re, _, _)| lam.re > *re) {
                     let mut full = DVector::from_element(n, Complex64::new(0.0, 0.0));
                     for i in 0..nc {
-                        full[off + i] = w[i] / pt;
+                        full[idx[i]] = w[i] / pt;
                     }
                     best = Some((lam.re, ci, full));
                 }

@@ -5,19 +5,8 @@ use rijke::control::design;
 use rijke::control::modal::minimal_model;
 use rijke::rig::modal::Azimuthal;
 use rijke::rig::RigParams;
-use std::time::{Duration, Instant};
-
-fn median<F: FnMut()>(runs: usize, mut f: F) -> Duration {
-    let mut t: Vec<Duration> = (0..runs)
-        .map(|_| {
-            let s = Instant::now();
-            f();
-            s.elapsed()
-        })
-        .collect();
-    t.sort();
-    t[runs / 2]
-}
+mod common;
+use common::median;
 
 fn main() {
     let p = RigParams::hot();

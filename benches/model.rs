@@ -6,30 +6,9 @@ use rijke::rig::symmetry::eigenvalues_by_symmetry;
 use rijke::rig::{network, RigParams};
 use std::io::Write;
 use std::process::Command;
-use std::time::{Duration, Instant};
-
-fn median<F: FnMut()>(runs: usize, mut f: F) -> Duration {
-    let mut t: Vec<Duration> = (0..runs)
-        .map(|_| {
-            let s = Instant::now();
-            f();
-            s.elapsed()
-        })
-        .collect();
-    t.sort();
-    t[runs / 2]
-}
-
-fn python() -> String {
-    std::env::var("RIJKE_PYTHON").unwrap_or_else(|_| {
-        let venv = concat!(env!("CARGO_MANIFEST_DIR"), "/.venv/bin/python");
-        if std::path::Path::new(venv).exists() {
-            venv.into()
-        } else {
-            "python3".into()
-        }
-    })
-}
+use std::time::Duration;
+mod common;
+use common::{median, python};
 
 fn main() {
     let p = RigParams::hot();

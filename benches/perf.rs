@@ -16,17 +16,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 use wide::f64x4;
-
-fn python() -> String {
-    std::env::var("RIJKE_PYTHON").unwrap_or_else(|_| {
-        let venv = concat!(env!("CARGO_MANIFEST_DIR"), "/.venv/bin/python");
-        if Path::new(venv).exists() {
-            venv.into()
-        } else {
-            "python3".into()
-        }
-    })
-}
+mod common;
+use common::python;
 
 /// Runs a Python snippet (OpenBLAS tuning variables removed: numpy's best case); returns
 /// its last stdout line.

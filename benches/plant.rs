@@ -4,21 +4,10 @@
 //! fast formulation's analytic operation count. Run: `cargo bench --bench plant`.
 
 use rijke::plant::{Plant, PlantConfig, Propagation};
-use std::time::{Duration, Instant};
+mod common;
+use common::median;
 
 const H: f64 = 1.0 / 8192.0;
-
-fn median<F: FnMut()>(runs: usize, mut f: F) -> Duration {
-    let mut t: Vec<Duration> = (0..runs)
-        .map(|_| {
-            let s = Instant::now();
-            f();
-            s.elapsed()
-        })
-        .collect();
-    t.sort();
-    t[runs / 2]
-}
 
 /// Median over `runs` batches of `steps` steps, in microseconds per step.
 fn us_per_step(plant: &mut Plant, steps: usize, runs: usize, v: [f64; 6]) -> f64 {

@@ -6,20 +6,11 @@ use rijke::plant::{Plant, PlantConfig};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
+#[path = "../benches/common/mod.rs"]
+mod common;
+use common::python;
 
 const H: f64 = 1.0 / 8192.0;
-
-fn python() -> String {
-    if let Ok(p) = std::env::var("RIJKE_PYTHON") {
-        return p;
-    }
-    let venv = concat!(env!("CARGO_MANIFEST_DIR"), "/.venv/bin/python");
-    if Path::new(venv).exists() {
-        venv.into()
-    } else {
-        "python3".into()
-    }
-}
 
 /// Packages both FMUs once per test binary.
 fn fmus() -> &'static (PathBuf, PathBuf) {

@@ -374,18 +374,23 @@ impl Fmu {
         Fmu { api, c, rec, cb }
     }
     pub fn enter(&self) -> c_int {
+        // SAFETY: `self.c` is a live instance of `self.api`; the pointers are valid for the lengths passed.
         unsafe { (self.api.enter_init)(self.c) }
     }
     pub fn exit(&self) -> c_int {
+        // SAFETY: `self.c` is a live instance of `self.api`; the pointers are valid for the lengths passed.
         unsafe { (self.api.exit_init)(self.c) }
     }
     pub fn terminate(&self) -> c_int {
+        // SAFETY: `self.c` is a live instance of `self.api`; the pointers are valid for the lengths passed.
         unsafe { (self.api.terminate)(self.c) }
     }
     pub fn reset(&self) -> c_int {
+        // SAFETY: `self.c` is a live instance of `self.api`; the pointers are valid for the lengths passed.
         unsafe { (self.api.reset)(self.c) }
     }
     pub fn setup(&self, start: f64, stop: Option<f64>) -> c_int {
+        // SAFETY: `self.c` is a live instance of `self.api`; the pointers are valid for the lengths passed.
         unsafe {
             (self.api.setup_experiment)(
                 self.c,
@@ -404,10 +409,12 @@ impl Fmu {
         assert_eq!(self.exit(), OK, "{}", self.rec.dump());
     }
     pub fn step(&self, t: f64, h: f64) -> c_int {
+        // SAFETY: `self.c` is a live instance of `self.api`; the pointers are valid for the lengths passed.
         unsafe { (self.api.do_step)(self.c, t, h, fmi2False) }
     }
     pub fn get_real(&self, vrs: &[u32]) -> Result<Vec<f64>, c_int> {
         let mut out = vec![0.0; vrs.len()];
+        // SAFETY: `self.c` is a live instance of `self.api`; the pointers are valid for the lengths passed.
         let s = unsafe { (self.api.get_real)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
         if s == OK {
             Ok(out)
@@ -415,12 +422,38 @@ impl Fmu {
             Err(s)
         }
     }
+    /// Steps `n` times by `h` from `t0`, setting `inputs` to `input(k)` (k from `k0`) before
+    /// each step; returns the bits of `outputs` after every step, and the end time.
+    pub fn run_bits(
+        &self,
+        inputs: &[u32],
+        input: impl Fn(usize) -> Vec<f64>,
+        outputs: &[u32],
+        (t0, h): (f64, f64),
+        k0: usize,
+        n: usize,
+    ) -> (Vec<u64>, f64) {
+        let mut t = t0;
+        let mut bits = Vec::new();
+        for k in k0..k0 + n {
+            assert_eq!(self.set_real(inputs, &input(k)), OK, "{}", self.rec.dump());
+            assert_eq!(self.step(t, h), OK, "{}", self.rec.dump());
+            t += h;
+            let y = self.get_real(outputs).unwrap();
+            assert!(y.iter().all(|x| x.is_finite()), "{y:?}");
+            bits.extend(y.iter().map(|x| x.to_bits()));
+        }
+        (bits, t)
+    }
+
     pub fn set_real(&self, vrs: &[u32], v: &[f64]) -> c_int {
         assert_eq!(vrs.len(), v.len());
+        // SAFETY: `self.c` is a live instance of `self.api`; the pointers are valid for the lengths passed.
         unsafe { (self.api.set_real)(self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
     }
     pub fn get_integer(&self, vrs: &[u32]) -> Result<Vec<c_int>, c_int> {
         let mut out = vec![0; vrs.len()];
+        // SAFETY: `self.c` is a live instance of `self.api`; the pointers are valid for the lengths passed.
         let s =
             unsafe { (self.api.get_integer)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
         if s == OK {
@@ -430,23 +463,29 @@ impl Fmu {
         }
     }
     pub fn set_integer(&self, vrs: &[u32], v: &[c_int]) -> c_int {
+        // SAFETY: `self.c` is a live instance of `self.api`; the pointers are valid for the lengths passed.
         unsafe { (self.api.set_integer)(self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
     }
     pub fn set_boolean(&self, vrs: &[u32], v: &[c_int]) -> c_int {
+        // SAFETY: `self.c` is a live instance of `self.api`; the pointers are valid for the lengths passed.
         unsafe { (self.api.set_boolean)(self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
     }
     pub fn get_state(&self, s: &mut fmi2FMUstate) -> c_int {
+        // SAFETY: `self.c` is a live instance of `self.api`; the pointers are valid for the lengths passed.
         unsafe { (self.api.get_fmu_state)(self.c, s) }
     }
     pub fn set_state(&self, s: fmi2FMUstate) -> c_int {
+        // SAFETY: `self.c` is a live instance of `self.api`; the pointers are valid for the lengths passed.
         unsafe { (self.api.set_fmu_state)(self.c, s) }
     }
     pub fn free_state(&self, s: &mut fmi2FMUstate) -> c_int {
+        // SAFETY: `self.c` is a live instance of `self.api`; the pointers are valid for the lengths passed.
         unsafe { (self.api.free_fmu_state)(self.c, s) }
     }
     /// Serialize a state (asserts OK).
     pub fn serialize(&self, s: fmi2FMUstate) -> Vec<u8> {
         let mut n = 0usize;
+        // SAFETY: `self.c` is a live instance; the pointers are valid for the lengths passed.
         unsafe {
             assert_eq!(
                 (self.api.serialized_size)(self.c, s, &mut n),
@@ -463,6 +502,7 @@ impl Fmu {
         }
     }
     pub fn deserialize(&self, data: &[u8], s: &mut fmi2FMUstate) -> c_int {
+        // SAFETY: `self.c` is a live instance of `self.api`; the pointers are valid for the lengths passed.
         unsafe { (self.api.deserialize)(self.c, data.as_ptr().cast(), data.len(), s) }
     }
     /// A serialized snapshot of the current state (get, serialize, free).
@@ -475,6 +515,7 @@ impl Fmu {
     }
     pub fn last_successful_time(&self) -> Result<f64, c_int> {
         let mut t = f64::NAN;
+        // SAFETY: `self.c` is a live instance of `self.api`; the pointers are valid for the lengths passed.
         let s = unsafe { (self.api.get_real_status)(self.c, 2, &mut t) };
         if s == OK {
             Ok(t)

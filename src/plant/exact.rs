@@ -66,6 +66,29 @@ pub(crate) fn symmetry_basis(net: &Network) -> DMatrix<f64> {
     t
 }
 
+/// The network in the symmetry basis: `x = T x_T`, `A_T = T^T A T`, `B_T = T^T B`,
+/// `C_T = C T` (T orthogonal).
+pub(crate) struct Transformed {
+    pub t: DMatrix<f64>,
+    pub at: DMatrix<f64>,
+    pub bt: DMatrix<f64>,
+    pub ct: DMatrix<f64>,
+}
+
+impl Transformed {
+    pub fn of(net: &Network) -> Transformed {
+        let ss = &net.ss;
+        let t = symmetry_basis(net);
+        let tt = t.transpose();
+        Transformed {
+            at: sparse_left(&tt, &sparse_right(&ss.a, &t)),
+            bt: sparse_left(&tt, &ss.b),
+            ct: sparse_right(&ss.c, &t),
+            t,
+        }
+    }
+}
+
 /// The columns of `symmetry_basis` that belong to each tube pattern (in `tube_patterns()`
 /// order): the pattern's share of the open ends, segments and grids.
 pub(crate) fn tube_pattern_columns(net: &Network) -> Vec<Vec<usize>> {
@@ -148,11 +171,7 @@ impl Propagator {
     pub fn undiscretised(net: &Network) -> Self {
         let ss = &net.ss;
         let n = ss.order();
-        let t = symmetry_basis(net);
-        let tt = t.transpose();
-        let at = sparse_left(&tt, &sparse_right(&ss.a, &t));
-        let bt = sparse_left(&tt, &ss.b);
-        let ct = sparse_right(&ss.c, &t);
+        let Transformed { t, at, bt, ct } = Transformed::of(net);
 
         // Union-find over the couplings of the transformed state matrix.
         let amax = at.iter().fold(0.0f64, |m, v| m.max(v.abs()));

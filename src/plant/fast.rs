@@ -21,10 +21,9 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use super::exact::{speaker_patterns, symmetry_basis, tube_pattern_columns};
+use super::exact::{speaker_patterns, tube_pattern_columns, Transformed};
 use super::kernel;
 use crate::lti::c2d::c2d_zoh;
-use crate::lti::connect::{sparse_left, sparse_right};
 use crate::lti::eig::{eigen, inverse_c, singular_values_c};
 use crate::lti::StateSpace;
 use crate::rig::modal::{act_basis, mic_basis, tube_patterns};
@@ -535,11 +534,7 @@ impl FastPropagator {
     pub fn new(net: &Network, dt: f64) -> Result<Self, String> {
         let ss = &net.ss;
         let n = ss.order();
-        let t = symmetry_basis(net);
-        let tt = t.transpose();
-        let at = sparse_left(&tt, &sparse_right(&ss.a, &t));
-        let bt = sparse_left(&tt, &ss.b);
-        let ct = sparse_right(&ss.c, &t);
+        let Transformed { t, at, bt, ct } = Transformed::of(net);
 
         let mut e_tube = [[0.0; N_TUBES]; N_TUBES];
         for (b, pat) in tube_patterns().into_iter().enumerate() {
@@ -1000,7 +995,8 @@ impl FastPropagator {
         let mut nz = [0.0; N_TUBES];
         nz.copy_from_slice(&noise[..N_TUBES]);
         self.set_tube_inputs(PIN_N, &nz);
-        self.set_tube_inputs(PIN_D, &[0.0; N_TUBES]);
+        // u_us has no feedthrough from the excess (checked at construction), so the previous
+        // excess may stay set while u_us is evaluated.
         self.outputs(POUT_U, u_us);
         let d = u_us.map(|uu| uu - uu.clamp(-u_sat, u_sat));
         self.set_tube_inputs(PIN_D, &d);

@@ -70,11 +70,9 @@ pub struct Plant {
 /// The plant before the current step.
 #[derive(Clone, Debug)]
 struct Rollback {
-    time: f64,
-    noise: Noise,
     v_act: [f64; N_SPEAKERS],
-    /// The full state, taken only for steps of several internal steps (the fast propagation
-    /// undoes a single internal step in O(1)).
+    /// Time and noise always; the state vector `z` only for steps of several internal steps
+    /// (the fast propagation undoes a single internal step in O(1)).
     state: PlantState,
 }
 
@@ -247,10 +245,11 @@ impl Plant {
             .rollback
             .take()
             .unwrap_or_else(|| Box::new(Rollback::empty()));
-        rb.time = self.time;
-        rb.noise.copy_from(&self.noise);
         rb.v_act = self.v_act;
-        if !undo_in_place {
+        if undo_in_place {
+            rb.state.time = self.time;
+            rb.state.noise.copy_from(&self.noise);
+        } else {
             self.save_into(&mut rb.state);
         }
         self.set_voltages(v_act);
@@ -290,8 +289,8 @@ impl Plant {
             if !f.undo() {
                 return Err("the step cannot be undone".into());
             }
-            self.noise.copy_from(&rb.noise);
-            self.time = rb.time;
+            self.noise.copy_from(&rb.state.noise);
+            self.time = rb.state.time;
             self.set_voltages(&rb.v_act);
             self.prepare_inputs(self.time);
             self.update_outputs();
@@ -405,15 +404,12 @@ impl Plant {
 
 impl Rollback {
     fn empty() -> Rollback {
-        let noise = Noise::new(0, 0.0, 0);
         Rollback {
-            time: 0.0,
-            noise: noise.clone(),
             v_act: [0.0; N_SPEAKERS],
             state: PlantState {
                 time: 0.0,
                 z: Vec::new(),
-                noise,
+                noise: Noise::new(0, 0.0, 0),
             },
         }
     }

@@ -60,17 +60,7 @@ fn input(k: usize) -> Vec<f64> {
 
 /// Steps `n` times from `t0` with the reference input; returns the output bits and the time.
 fn run(f: &Fmu, t0: f64, k0: usize, n: usize) -> (Vec<u64>, f64) {
-    let mut t = t0;
-    let mut bits = Vec::new();
-    for k in k0..k0 + n {
-        assert_eq!(f.set_real(&v_act(), &input(k)), OK, "{}", f.rec.dump());
-        assert_eq!(f.step(t, H), OK, "{}", f.rec.dump());
-        t += H;
-        let y = f.get_real(&outputs()).unwrap();
-        assert!(y.iter().all(|x| x.is_finite()));
-        bits.extend(y.iter().map(|x| x.to_bits()));
-    }
-    (bits, t)
+    f.run_bits(&v_act(), input, &outputs(), (t0, H), k0, n)
 }
 
 /// A clean run of `n` steps from a fresh instance.
@@ -1660,6 +1650,7 @@ fn fuzz(n: usize, seed: u64) -> String {
         if s == ERROR && rng.chance(0.5) {
             // After an Error, Reset recovers (the state may be Error or unchanged).
             resets += 1;
+            // SAFETY: `c` is the live instance of `a`.
             assert_eq!(
                 unsafe { (a.reset)(c) },
                 OK,

@@ -88,17 +88,7 @@ fn input(k: usize) -> Vec<f64> {
 }
 
 fn run(f: &Fmu, t0: f64, k0: usize, n: usize) -> (Vec<u64>, f64) {
-    let mut t = t0;
-    let mut bits = Vec::new();
-    for k in k0..k0 + n {
-        assert_eq!(f.set_real(&p_mic(), &input(k)), OK, "{}", f.rec.dump());
-        assert_eq!(f.step(t, H), OK, "{}", f.rec.dump());
-        t += H;
-        let y = f.get_real(&outputs()).unwrap();
-        assert!(y.iter().all(|x| x.is_finite()), "{y:?}");
-        bits.extend(y.iter().map(|x| x.to_bits()));
-    }
-    (bits, t)
+    f.run_bits(&p_mic(), input, &outputs(), (t0, H), k0, n)
 }
 
 fn reference(n: usize) -> Vec<u64> {

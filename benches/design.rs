@@ -1,10 +1,10 @@
 //! Design pipeline timing: model -> three sampled controllers (goal: under 1 s).
 //! Run: `cargo bench --bench design`.
 
-use rijke::control::design;
-use rijke::control::modal::minimal_model;
-use rijke::rig::modal::Azimuthal;
-use rijke::rig::RigParams;
+use rijke_model::control::design;
+use rijke_model::control::modal::minimal_model;
+use rijke_model::rig::modal::Azimuthal;
+use rijke_model::rig::RigParams;
 mod common;
 use common::median;
 

@@ -1,9 +1,9 @@
 //! Model build and eigenvalue timings, with numpy.linalg.eigvals on the same exported matrix
 //! run from this process as the baseline. Run: `cargo bench --bench model`.
 
-use rijke::lti::eig::eigenvalues;
-use rijke::rig::symmetry::eigenvalues_by_symmetry;
-use rijke::rig::{network, RigParams};
+use rijke_model::lti::eig::eigenvalues;
+use rijke_model::rig::symmetry::eigenvalues_by_symmetry;
+use rijke_model::rig::{network, RigParams};
 use std::io::Write;
 use std::process::Command;
 use std::time::Duration;

@@ -2,15 +2,15 @@
 //! `cargo bench --bench perf` (needs the packaged FMUs: `cargo run --release -- package`,
 //! and `.venv` with numpy, scipy and fmpy: `bash scripts/python-env.sh`).
 
-use rijke::control::design::design;
 use rijke::experiment::scenario::{run_in_process, Scenario, STEP};
 use rijke::experiment::through_master;
-use rijke::lti::c2d::c2d_zoh;
-use rijke::lti::eig::eigenvalues;
 use rijke::master::{Fmu, InstanceOptions};
-use rijke::plant::{Plant, PlantConfig, Propagation};
-use rijke::rig::symmetry::eigenvalues_by_symmetry;
-use rijke::rig::{network, RigParams};
+use rijke_model::control::design::design;
+use rijke_model::lti::c2d::c2d_zoh;
+use rijke_model::lti::eig::eigenvalues;
+use rijke_model::plant::{Plant, PlantConfig, Propagation};
+use rijke_model::rig::symmetry::eigenvalues_by_symmetry;
+use rijke_model::rig::{network, RigParams};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;

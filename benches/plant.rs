@@ -3,7 +3,7 @@
 //! construction times, the asymmetric rig's step, and the achieved GFLOP/s against the
 //! fast formulation's analytic operation count. Run: `cargo bench --bench plant`.
 
-use rijke::plant::{Plant, PlantConfig, Propagation};
+use rijke_model::plant::{Plant, PlantConfig, Propagation};
 mod common;
 use common::median;
 

@@ -1,10 +1,10 @@
 //! The paper's scenario through the co-simulation master and the packaged FMUs reproduces
 //! the in-process run bit for bit (so the criteria of tests/experiment.rs hold for it).
 
-use rijke::control::design::design;
 use rijke::experiment::scenario::{run_in_process, Scenario};
 use rijke::experiment::through_master;
-use rijke::rig::RigParams;
+use rijke_model::control::design::design;
+use rijke_model::rig::RigParams;
 
 #[test]
 fn master_run_of_the_fmus_equals_the_in_process_run() {

@@ -3,11 +3,11 @@
 //! as the FMUs under a fixed-step master; `tests/cosim.rs` checks that the FMU run through
 //! the master reproduces it).
 
-use rijke::control::design::{design, Design};
 use rijke::experiment::analysis::{peak, phase_lag_deg, Trace};
 use rijke::experiment::report::summarise;
 use rijke::experiment::scenario::{run_in_process, Scenario};
-use rijke::rig::RigParams;
+use rijke_model::control::design::{design, Design};
+use rijke_model::rig::RigParams;
 use std::sync::OnceLock;
 
 fn nominal() -> &'static Design {

@@ -9,9 +9,9 @@
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::FmiImport;
-use rijke::control::design::design;
 use rijke::experiment::scenario::{run_in_process, Scenario};
-use rijke::rig::RigParams;
+use rijke_model::control::design::design;
+use rijke_model::rig::RigParams;
 
 const H: f64 = 1.0 / 8192.0;
 const MODES: [&str; 3] = ["m5c", "m5s", "m6c"];

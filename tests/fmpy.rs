@@ -2,7 +2,7 @@
 //! open-loop limit cycle, the closed loop, bit-identity with the library plant, FMU state.
 //! Needs Python with fmpy: `scripts/test.sh` makes `.venv` and sets `RIJKE_PYTHON`.
 
-use rijke::plant::{Plant, PlantConfig};
+use rijke_model::plant::{Plant, PlantConfig};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;

@@ -2,10 +2,12 @@
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand};
-use rijke::lti::freq::{bode, linspace};
 use rijke::plot::{write_png, Panel, Series};
-use rijke::rig::analysis::{eigen_rows, frequency_response, half_wave_family, paper_frequency};
-use rijke::rig::{network, RigParams};
+use rijke_model::lti::freq::{bode, linspace};
+use rijke_model::rig::analysis::{
+    eigen_rows, frequency_response, half_wave_family, paper_frequency,
+};
+use rijke_model::rig::{network, RigParams};
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -458,7 +460,7 @@ fn eig(model: &ModelOpts, json: bool, plot: Option<PathBuf>) -> Result<()> {
             println!(
                 "  {name:<32} tau = {:.4} ms, order {n}: {:.2e} deg",
                 tau * 1e3,
-                rijke::lti::pade::phase_error_deg(tau, n, 1000.0)
+                rijke_model::lti::pade::phase_error_deg(tau, n, 1000.0)
             );
         }
         println!("\nStructural zeros (|s| < 1e-3, slug flow, spec section 4): {zeros} with f >= 0");
@@ -572,14 +574,14 @@ fn freqresp(
 
 fn design_cmd(model: &ModelOpts, out: PathBuf, plot: Option<PathBuf>) -> Result<()> {
     use num_complex::Complex64;
-    use rijke::control::closed_loop::{
+    use rijke_model::control::closed_loop::{
         continuous, discrete, sampled_plant, speaker_to_mics, summarise,
     };
-    use rijke::control::modal::minimal_model;
-    use rijke::lti::eig::eigenvalues;
-    use rijke::lti::freq::eval;
+    use rijke_model::control::modal::minimal_model;
+    use rijke_model::lti::eig::eigenvalues;
+    use rijke_model::lti::freq::eval;
     let p = model.params()?;
-    let d = rijke::control::design(&p).map_err(anyhow::Error::msg)?;
+    let d = rijke_model::control::design(&p).map_err(anyhow::Error::msg)?;
     std::fs::write(&out, serde_json::to_string_pretty(&d)?)
         .with_context(|| format!("cannot write --out {}", out.display()))?;
     println!(
@@ -616,10 +618,10 @@ fn design_cmd(model: &ModelOpts, out: PathBuf, plot: Option<PathBuf>) -> Result<
     let ev = eigenvalues(&continuous(
         &plant,
         &refs,
-        rijke::control::closed_loop::Scales::of(&d),
+        rijke_model::control::closed_loop::Scales::of(&d),
     ))
     .map_err(anyhow::Error::msg)?;
-    let fmt = |s: &rijke::control::closed_loop::Summary| {
+    let fmt = |s: &rijke_model::control::closed_loop::Summary| {
         let l: Vec<String> = s
             .least_damped
             .iter()
@@ -645,7 +647,7 @@ fn design_cmd(model: &ModelOpts, out: PathBuf, plot: Option<PathBuf>) -> Result<
     let evd = eigenvalues(&discrete(
         &pd,
         &c,
-        rijke::control::closed_loop::Scales::of(&d),
+        rijke_model::control::closed_loop::Scales::of(&d),
     ))
     .map_err(anyhow::Error::msg)?;
     println!(

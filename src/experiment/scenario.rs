@@ -3,9 +3,9 @@
 //! `t_k + Ts`), used for fast checks; `rijke simulate` runs the same through the FMUs.
 
 use super::analysis::Trace;
-use crate::control::design::Design;
-use crate::control::runtime::ModalController;
-use crate::plant::{Plant, PlantConfig};
+use rijke_model::control::design::Design;
+use rijke_model::control::runtime::ModalController;
+use rijke_model::plant::{Plant, PlantConfig};
 
 /// Initial amplitudes of the experiment's warm-up (cos 5, sin 5, cos 6; Pa).
 pub const EXPERIMENT_A0: [f64; 3] = [50.0, 50.0, 1.0];

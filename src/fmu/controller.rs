@@ -1,5 +1,5 @@
 //! The controller FMU model `ModalLQG`: the sampled modal LQG controllers of
-//! `crate::control` behind the FMI variables.
+//! `rijke_model::control` behind the FMI variables.
 //!
 //! **Sampling semantics.** The controllers run on their own clock, `t_k = t_start + k Ts`,
 //! `Ts = 1/8192 s`. A `doStep` from `t` to `t + h` processes every sample instant in
@@ -12,9 +12,9 @@
 //! plain Jacobi one) can couple it. Steps shorter than `Ts` are fine (no sample may fall in
 //! them); longer steps see the input held over several samples.
 
-use crate::control::design::Design;
-use crate::control::runtime::ModalController;
 use rijke_fmi2::{units, CoSimModel, Context, DefaultExperiment, ModelInfo, StepResult};
+use rijke_model::control::design::Design;
+use rijke_model::control::runtime::ModalController;
 
 /// The design file inside the FMU's `resources/`.
 pub const DESIGN_FILE: &str = "design.json";

@@ -13,7 +13,7 @@ pub fn package_all(out_dir: &Path) -> Result<Vec<PathBuf>, String> {
     let plant_doc =
         package::documentation_html::<plant::AnnularRijke>("AnnularRijke", plant::DOCUMENTATION);
     let plant = package::write::<plant::AnnularRijke>(out_dir, &bin, &[], &plant_doc)?;
-    let design = crate::control::design::design(&crate::rig::RigParams::hot())?;
+    let design = rijke_model::control::design::design(&rijke_model::rig::RigParams::hot())?;
     let json = serde_json::to_vec_pretty(&design).map_err(|e| e.to_string())?;
     let ctl_doc =
         package::documentation_html::<controller::ModalLqg>("ModalLQG", controller::DOCUMENTATION);

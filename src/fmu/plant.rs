@@ -1,10 +1,10 @@
-//! The plant FMU model `AnnularRijke`: the time-domain plant of `crate::plant` behind the
+//! The plant FMU model `AnnularRijke`: the time-domain plant of `rijke_model::plant` behind the
 //! FMI variables. Start values come from the library defaults (one source of truth).
 
-use crate::plant::{Plant, PlantConfig, PlantState};
-use crate::rig::params::{Annulus, Speakers, Tube};
-use crate::rig::RigParams;
 use rijke_fmi2::{units, CoSimModel, Context, DefaultExperiment, ModelInfo, StepResult, UnitDef};
+use rijke_model::plant::{Plant, PlantConfig, PlantState};
+use rijke_model::rig::params::{Annulus, Speakers, Tube};
+use rijke_model::rig::RigParams;
 
 fn tube() -> Tube {
     Tube::default()

@@ -212,7 +212,7 @@ fn main() {
     if args.get(1).map(String::as_str) == Some("--write-design") {
         let dir = PathBuf::from(args.get(2).expect("--write-design DIR"));
         std::fs::create_dir_all(&dir).unwrap();
-        let d = rijke::control::design::design(&rijke::rig::RigParams::hot()).unwrap();
+        let d = rijke_model::control::design::design(&rijke_model::rig::RigParams::hot()).unwrap();
         std::fs::write(dir.join("design.json"), serde_json::to_vec(&d).unwrap()).unwrap();
         println!("wrote {}", dir.join("design.json").display());
         return;

@@ -1390,7 +1390,7 @@ fn controller_blob_into_plant() {
     let cguid = rijke_fmi2::guid::<rijke::fmu::controller::ModalLqg>();
     let dir = std::env::temp_dir().join(format!("rijke-rel-plant-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let design = rijke::control::design::design(&rijke::rig::RigParams::hot()).unwrap();
+    let design = rijke_model::control::design::design(&rijke_model::rig::RigParams::hot()).unwrap();
     std::fs::write(
         dir.join("design.json"),
         serde_json::to_vec(&design).unwrap(),

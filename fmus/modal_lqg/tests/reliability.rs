@@ -46,7 +46,7 @@ fn tmp(name: &str) -> PathBuf {
 fn design_json() -> &'static Vec<u8> {
     static J: OnceLock<Vec<u8>> = OnceLock::new();
     J.get_or_init(|| {
-        let d = rijke::control::design::design(&rijke::rig::RigParams::hot()).unwrap();
+        let d = rijke_model::control::design::design(&rijke_model::rig::RigParams::hot()).unwrap();
         serde_json::to_vec(&d).unwrap()
     })
 }

@@ -1,11 +1,11 @@
 //! The time-domain plant against the eigenvalues, its own refinement, and its contracts.
 
 use nalgebra::DVector;
-use rijke::plant::{Plant, PlantConfig};
-use rijke::rig::analysis::{eigen_rows, half_wave_family};
-use rijke::rig::modal::{mic_basis, Azimuthal};
-use rijke::rig::symmetry::block;
-use rijke::rig::RigParams;
+use rijke_model::plant::{Plant, PlantConfig};
+use rijke_model::rig::analysis::{eigen_rows, half_wave_family};
+use rijke_model::rig::modal::{mic_basis, Azimuthal};
+use rijke_model::rig::symmetry::block;
+use rijke_model::rig::RigParams;
 
 const H: f64 = 1.0 / 8192.0;
 
@@ -215,7 +215,7 @@ fn noise_is_deterministic_and_has_the_set_rms() {
         0.2,
     );
     assert_ne!(x, z);
-    let mut n = rijke::plant::noise::Noise::new(7, 0.5, 12);
+    let mut n = rijke_model::plant::noise::Noise::new(7, 0.5, 12);
     let mut sum2 = 0.0;
     let count = 20_000;
     for k in 0..count {
@@ -334,9 +334,9 @@ fn a_failed_step_leaves_the_plant_unchanged() {
     }
 }
 
-use rijke::lti::eig::eigenvalues;
-use rijke::plant::Propagation;
-use rijke::rig::network;
+use rijke_model::lti::eig::eigenvalues;
+use rijke_model::plant::Propagation;
+use rijke_model::rig::network;
 
 fn reference(cfg: &PlantConfig) -> PlantConfig {
     PlantConfig {

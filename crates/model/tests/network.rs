@@ -1,11 +1,11 @@
 //! The complete network model against the paper's numbers and independent computations.
 
 use num_complex::Complex64;
-use rijke::lti::eig::eigenvalues;
-use rijke::rig::analysis::{eigen_rows, frequency_response, half_wave_family};
-use rijke::rig::modal::{act_basis, mic_basis, Azimuthal};
-use rijke::rig::symmetry::{eigenvalues_by_symmetry, Origin, STRUCTURAL_ZERO_TOL};
-use rijke::rig::{exact, network, RigParams};
+use rijke_model::lti::eig::eigenvalues;
+use rijke_model::rig::analysis::{eigen_rows, frequency_response, half_wave_family};
+use rijke_model::rig::modal::{act_basis, mic_basis, Azimuthal};
+use rijke_model::rig::symmetry::{eigenvalues_by_symmetry, Origin, STRUCTURAL_ZERO_TOL};
+use rijke_model::rig::{exact, network, RigParams};
 use std::f64::consts::PI;
 
 #[test]
@@ -208,20 +208,20 @@ fn annulus_m0_is_the_pole_expansion_of_tanh() {
     p.annulus.m_max = 0;
     p.annulus.n_axial = 4000;
     p.annulus.alpha = 0.0;
-    let ms = rijke::rig::annulus::modes(&p);
-    let port = rijke::rig::annulus::Port {
+    let ms = rijke_model::rig::annulus::modes(&p);
+    let port = rijke_model::rig::annulus::Port {
         name: "all".into(),
         x: 0.0,
         area: p.tubes[0].area(),
         points: (0..12).map(|k| (RigParams::tube_angle(k), 1.0)).collect(),
     };
-    let out = rijke::rig::annulus::Port {
+    let out = rijke_model::rig::annulus::Port {
         name: "one".into(),
         points: vec![(0.0, 1.0)],
         ..port.clone()
     };
-    let ss = rijke::rig::annulus::annulus_ss(&p, &ms, &[port], &[out]);
-    let c = rijke::rig::annulus::sound_speed(&p);
+    let ss = rijke_model::rig::annulus::annulus_ss(&p, &ms, &[port], &[out]);
+    let c = rijke_model::rig::annulus::sound_speed(&p);
     for f in [60.0, 97.0, 250.0, 410.0] {
         let s = Complex64::new(0.0, 2.0 * PI * f);
         // modal sum evaluated per mode (block diagonal, exact)
@@ -244,12 +244,12 @@ fn isolated_cold_tube_has_half_wave_resonances() {
     // radiation impedance (pressure release at the inlet): resonances at n c / (2 Lt).
     let mut p = RigParams::cold();
     p.radiation.end_factor = 1e-4;
-    let tube = rijke::rig::network::TubeSpec {
+    let tube = rijke_model::rig::network::TubeSpec {
         label: "1".into(),
         tube: &p.tubes[0],
         points: vec![(0.0, 1.0)],
     };
-    let net = rijke::rig::network::assemble(&p, &[tube], &[], &[], 1.0).unwrap();
+    let net = rijke_model::rig::network::assemble(&p, &[tube], &[], &[], 1.0).unwrap();
     assert_eq!(net.ss.order(), 32);
     let mut freqs: Vec<f64> = eigenvalues(&net.ss.a)
         .unwrap()
@@ -276,8 +276,8 @@ fn isolated_cold_tube_has_half_wave_resonances() {
 #[test]
 fn heating_grid_satisfies_its_jump_conditions_at_dc() {
     let t = RigParams::hot().tubes[0].clone();
-    let g = rijke::rig::elements::heating_grid(&t);
-    let dc = rijke::lti::connect::dc_gain(&g).unwrap();
+    let g = rijke_model::rig::elements::heating_grid(&t);
+    let dc = rijke_model::lti::connect::dc_gain(&g).unwrap();
     // Drive f_us = 1, g_ds = 0.3 (n = d = 0): check pt and u on both sides.
     let u = nalgebra::DVector::from_vec(vec![1.0, 0.3, 0.0, 0.0]);
     let y = &dc * &u; // g_us, f_ds, u_us
@@ -295,14 +295,14 @@ fn heating_grid_satisfies_its_jump_conditions_at_dc() {
 fn open_end_matches_radiation_reflection_and_delay() {
     let p = RigParams::hot();
     let t = &p.tubes[0];
-    let oe = rijke::rig::elements::open_end(&p.radiation, t, &p.gas, 6);
+    let oe = rijke_model::rig::elements::open_end(&p.radiation, t, &p.gas, 6);
     let c = p.gas.sound_speed(t.t_us);
     let (m, rr) = (0.6133 * t.rt / c, 4.0 * 0.6133f64.powi(2));
     for f in [0.0, 200.0, 560.0, 1000.0] {
         let s = Complex64::new(0.0, 2.0 * PI * f);
         let z = m * s * rr / (m * s + rr);
         let expected = (z - 1.0) / (z + 1.0) * (-s * 2.0 * t.xm / c).exp();
-        let h = rijke::lti::freq::eval(&oe, s)[(0, 0)];
+        let h = rijke_model::lti::freq::eval(&oe, s)[(0, 0)];
         assert!((h - expected).norm() < 1e-6, "{f} Hz: {h} vs {expected}");
     }
 }

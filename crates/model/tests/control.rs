@@ -2,16 +2,16 @@
 
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
-use rijke::control::closed_loop::{self, summarise};
-use rijke::control::design::{design, Design};
-use rijke::control::modal::{minimal_model, symmetry_model};
-use rijke::control::runtime::ModalController;
-use rijke::lti::c2d::c2d_zoh;
-use rijke::lti::eig::eigenvalues;
-use rijke::lti::freq::{eval, HessenbergEvaluator};
-use rijke::rig::analysis::siso;
-use rijke::rig::modal::{Azimuthal, CONTROLLED};
-use rijke::rig::{network, RigParams};
+use rijke_model::control::closed_loop::{self, summarise};
+use rijke_model::control::design::{design, Design};
+use rijke_model::control::modal::{minimal_model, symmetry_model};
+use rijke_model::control::runtime::ModalController;
+use rijke_model::lti::c2d::c2d_zoh;
+use rijke_model::lti::eig::eigenvalues;
+use rijke_model::lti::freq::{eval, HessenbergEvaluator};
+use rijke_model::rig::analysis::siso;
+use rijke_model::rig::modal::{Azimuthal, CONTROLLED};
+use rijke_model::rig::{network, RigParams};
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 
@@ -69,7 +69,7 @@ fn minimal_model_matches_the_976_state_projection() {
         let l = az.label();
         let mut full = siso(&net, &format!("v_act[{l}]"), &format!("p_mic[{l}]")).unwrap();
         // The modal models are in units of p / (rho c)_us.
-        full.c /= rijke::control::modal::measurement_scale(&p);
+        full.c /= rijke_model::control::modal::measurement_scale(&p);
         let ev = HessenbergEvaluator::new(&full);
         let min = minimal_model(&p, az, 1.0).unwrap().sys;
         let mut worst: f64 = 0.0;
@@ -375,7 +375,7 @@ fn unstable_frequencies_continuous(active: &[usize]) -> Vec<f64> {
 
 /// The open-loop unstable frequencies of m = 5 and m = 6 (Hz), from the network model.
 fn open_loop_unstable() -> (f64, f64) {
-    let rows = rijke::rig::analysis::eigen_rows(&RigParams::hot()).unwrap();
+    let rows = rijke_model::rig::analysis::eigen_rows(&RigParams::hot()).unwrap();
     let f = |m: usize| {
         rows.iter()
             .find(|r| r.m == Some(m) && r.kind == "acoustic" && r.growth_rate > 0.0)

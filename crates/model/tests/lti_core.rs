@@ -2,10 +2,10 @@
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
-use rijke::lti::connect::{append, connect, series, Link};
-use rijke::lti::freq::{eval, HessenbergEvaluator};
-use rijke::lti::pade::{denominator_coefficients, pade_delay, phase_error_deg};
-use rijke::lti::StateSpace;
+use rijke_model::lti::connect::{append, connect, series, Link};
+use rijke_model::lti::freq::{eval, HessenbergEvaluator};
+use rijke_model::lti::pade::{denominator_coefficients, pade_delay, phase_error_deg};
+use rijke_model::lti::StateSpace;
 
 fn first_order(a: f64, b: f64, input: &str, output: &str) -> StateSpace {
     // b / (s + a)

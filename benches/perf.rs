@@ -4,7 +4,7 @@
 
 use rijke::experiment::scenario::{run_in_process, Scenario, STEP};
 use rijke::experiment::through_master;
-use rijke::master::{Fmu, InstanceOptions};
+use rijke_master::{Fmu, InstanceOptions};
 use rijke_model::control::design::design;
 use rijke_model::lti::c2d::c2d_zoh;
 use rijke_model::lti::eig::eigenvalues;
@@ -122,10 +122,10 @@ fn row(name: &str, value: String, ratio: String) {
 
 fn main() {
     let fmu_dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/target/fmu"));
-    let plant_fmu = fmu_dir.join("AnnularRijke.fmu");
-    let ctrl_fmu = fmu_dir.join("ModalLQG.fmu");
+    let plant_fmu = fmu_dir.join("2.0/AnnularRijke.fmu");
+    let ctrl_fmu = fmu_dir.join("2.0/ModalLQG.fmu");
     if !plant_fmu.exists() || !ctrl_fmu.exists() {
-        rijke::fmu::package_all(&fmu_dir).expect("packaging the FMUs");
+        rijke::package::package_all(&fmu_dir).expect("packaging the FMUs");
     }
     println!("{:<58} {:>16} {:>22}", "quantity", "measured", "ratio");
 
@@ -240,7 +240,7 @@ fn main() {
     let wall = t.elapsed().as_secs_f64();
     let rtf = 15.0 / wall;
     row(
-        "closed loop through rijke::master (15 s)",
+        "closed loop through rijke_master (15 s)",
         format!("{wall:.2} s wall"),
         format!("{rtf:.1}x real time"),
     );

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ModalLQG" guid="{26528476-2293-4d6e-efcc-33c2c788ceae}" description="Modal LQG controllers of the annular Rijke tube (Gelbert et al. 2012): cos/sin m=5 and cos m=6, sampled at 8192 Hz" author="rijke project" version="0.1.0" license="MIT" generationTool="rijke-fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ModalLQG" guid="{a1bf3b16-ea02-1acb-70b7-3aed7b18de87}" description="Modal LQG controllers of the annular Rijke tube (Gelbert et al. 2012): cos/sin m=5 and cos m=6, sampled at 8192 Hz" author="rijke project" version="0.1.0" license="MIT" generationTool="rijke-fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ModalLQG" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">

@@ -1,9 +1,8 @@
-//! Annular Rijke tube (Gelbert, Moeck, Paschereit, King 2012): the acoustic network model,
-//! the modal LQG controller design, and FMI 2.0 Co-Simulation export.
+//! The command-line tool's library: the paper's closed-loop runs ([`experiment`]), FMU
+//! packaging ([`package`]) and figures ([`plot`]). The model lives in `rijke-model`, the FMU
+//! models in `rijke-fmu-models`, the FMI faces in `rijke-fmi-export`, the master in
+//! `rijke-master`.
 
 pub mod experiment;
-pub mod fmi2;
-pub mod fmu;
-#[cfg(feature = "master")]
-pub mod master;
+pub mod package;
 pub mod plot;

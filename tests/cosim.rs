@@ -8,15 +8,15 @@ use rijke_model::rig::RigParams;
 
 #[test]
 fn master_run_of_the_fmus_equals_the_in_process_run() {
-    let dir = rijke::fmu::package::target_dir().join("fmu-test-cosim");
-    let files = rijke::fmu::package_all(&dir).expect("packaging the FMUs");
+    let dir = rijke::package::target_dir().join("fmu-test-cosim");
+    let files = rijke::package::package_all(&dir).expect("packaging the FMUs");
     // Fig. 13 switch times compressed so that every controller acts within 1.5 s.
     let sc = Scenario {
         t_on: [Some(0.6), Some(1.0), Some(0.2)],
         stop: 1.5,
         ..Scenario::simulation()
     };
-    let a = through_master::run(&sc, &files[0], &files[1], None).unwrap();
+    let a = through_master::run(&sc, &files.fmi2[0], &files.fmi2[1], None).unwrap();
     let b = run_in_process(&sc, &design(&RigParams::hot()).unwrap()).unwrap();
     assert_eq!(a.t.len(), b.t.len());
     assert_eq!(a.t, b.t);

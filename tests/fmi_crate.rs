@@ -57,14 +57,14 @@ fn start(
 
 #[test]
 fn fmi_crate_run_of_the_fmus_equals_the_in_process_run() {
-    let dir = rijke::fmu::package::target_dir().join("fmu-test-fmi");
-    let files = rijke::fmu::package_all(&dir).expect("packaging the FMUs");
+    let dir = rijke::package::target_dir().join("fmu-test-fmi");
+    let files = rijke::package::package_all(&dir).expect("packaging the FMUs");
     let t_on = [0.6, 1.0, 0.2];
     let stop = 1.5;
 
     // The imports own the unpacked FMUs (binaries/, resources/): they outlive the instances.
-    let plant_fmu: Fmi2Import = fmi::import::from_path(&files[0]).unwrap();
-    let ctl_fmu: Fmi2Import = fmi::import::from_path(&files[1]).unwrap();
+    let plant_fmu: Fmi2Import = fmi::import::from_path(&files.fmi2[0]).unwrap();
+    let ctl_fmu: Fmi2Import = fmi::import::from_path(&files.fmi2[1]).unwrap();
 
     let enable: Vec<String> = MODES.iter().map(|m| format!("enable_{m}")).collect();
     let ton: Vec<String> = MODES.iter().map(|m| format!("t_on_{m}")).collect();

@@ -16,9 +16,9 @@ const H: f64 = 1.0 / 8192.0;
 fn fmus() -> &'static (PathBuf, PathBuf) {
     static FMUS: OnceLock<(PathBuf, PathBuf)> = OnceLock::new();
     FMUS.get_or_init(|| {
-        let dir = rijke::fmu::package::target_dir().join("fmu-test");
-        let files = rijke::fmu::package_all(&dir).expect("packaging the FMUs");
-        (files[0].clone(), files[1].clone())
+        let dir = rijke::package::target_dir().join("fmu-test");
+        let files = rijke::package::package_all(&dir).expect("packaging the FMUs");
+        (files.fmi2[0].clone(), files.fmi2[1].clone())
     })
 }
 
@@ -97,7 +97,7 @@ fn fmu_state_get_set_and_serialize_continue_bit_identically() {
 #[test]
 fn fmu_binaries_link_only_the_c_runtime() {
     fmus();
-    let dir = rijke::fmu::package::target_dir().join(rijke::fmu::package::FMU_PROFILE);
+    let dir = rijke::package::binary_dir();
     for id in ["AnnularRijke", "ModalLQG"] {
         let so = dir.join(format!("lib{id}.so"));
         let out = Command::new("ldd").arg(&so).output().expect("ldd");

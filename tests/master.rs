@@ -2,11 +2,11 @@
 //! `y' = (u - y)/tau`, integrated exactly over each step with `u` held.
 //!
 //! The toy's shared library is built on demand with `cargo build -p rijke-fmu-toy-lowpass`
-//! (same cargo, same target directory) and packaged with `rijke_fmi2::package::write_fmu`
+//! (same cargo, same target directory) and packaged with `rijke_fmi_export::package::write_fmu`
 //! and the checked-in `modelDescription.xml`.
-#![cfg(all(feature = "master", target_os = "linux"))]
+#![cfg(target_os = "linux")]
 
-use rijke::master::{
+use rijke_master::{
     Connection, CosimConfig, Error, Fmu, InstanceOptions, LogRecord, Simulation, StartValue, Value,
 };
 use std::io::Write;
@@ -45,7 +45,8 @@ fn toy_fmu() -> &'static Path {
         .unwrap();
         let out = profile.join("master-tests").join("toy_lowpass.fmu");
         std::fs::create_dir_all(out.parent().unwrap()).unwrap();
-        rijke_fmi2::package::write_fmu(
+        rijke_fmi_export::package::write_fmu(
+            rijke_fmi_export::package::FmiVersion::V2,
             &out,
             "toy_lowpass",
             &xml,
@@ -358,7 +359,7 @@ fn fmu_state_round_trip_through_the_master_api() {
     let y = i.variable("y").unwrap().value_reference;
     let u = i.variable("u").unwrap().value_reference;
     let h = 0.01;
-    let run = |i: &mut rijke::master::Instance, k0: usize, n: usize| -> Vec<(f64, f64, i32)> {
+    let run = |i: &mut rijke_master::Instance, k0: usize, n: usize| -> Vec<(f64, f64, i32)> {
         (k0..k0 + n)
             .map(|k| {
                 let t = k as f64 * h;

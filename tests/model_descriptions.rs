@@ -2,8 +2,9 @@
 //! GUIDs the binaries check). Regenerate with
 //! `UPDATE_MODEL_DESCRIPTION=1 cargo test --test model_descriptions`.
 
-use rijke::fmu::{controller::ModalLqg, plant::AnnularRijke};
-use rijke_fmi2::{check_model, model_description_xml, CoSimModel};
+use rijke_fmi_export::fmi2::model_description_xml;
+use rijke_fmi_export::{check_model, CoSimModel};
+use rijke_fmu_models::{controller::ModalLqg, plant::AnnularRijke};
 
 fn check<M: CoSimModel>() {
     check_model::<M>().unwrap();

@@ -10,8 +10,8 @@
 #![allow(dead_code)]
 
 use libloading::Library;
-use rijke_fmi2::types::*;
-use rijke_fmi2::vars::Layout;
+use rijke_fmi_export::fmi2::types::*;
+use rijke_fmi_export::Layout;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
 use std::ptr;

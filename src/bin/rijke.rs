@@ -255,11 +255,11 @@ fn simulate(args: SimulateArgs) -> Result<()> {
             args.experiment_stop
         );
     }
-    let plant_fmu = args.fmu_dir.join("AnnularRijke.fmu");
-    let ctrl_fmu = args.fmu_dir.join("ModalLQG.fmu");
+    let plant_fmu = args.fmu_dir.join("2.0/AnnularRijke.fmu");
+    let ctrl_fmu = args.fmu_dir.join("2.0/ModalLQG.fmu");
     if args.repackage || !plant_fmu.exists() || !ctrl_fmu.exists() {
         eprintln!("packaging the FMUs into {} ...", args.fmu_dir.display());
-        rijke::fmu::package_all(&args.fmu_dir).map_err(anyhow::Error::msg)?;
+        rijke::package::package_all(&args.fmu_dir).map_err(anyhow::Error::msg)?;
     }
     std::fs::create_dir_all(&args.out_dir)
         .with_context(|| format!("cannot create --out-dir {}", args.out_dir.display()))?;
@@ -308,7 +308,7 @@ fn simulate(args: SimulateArgs) -> Result<()> {
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
         let t0 = std::time::Instant::now();
-        let mut tick = |p: rijke::master::Progress| {
+        let mut tick = |p: rijke_master::Progress| {
             if p.step.is_multiple_of(1024) {
                 pb.set_position(p.step as u64);
             }
@@ -363,7 +363,10 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Simulate(args)) => simulate(args),
         Some(Command::Eig { model, json, plot }) => eig(&model, json, plot),
         Some(Command::Package { out_dir }) => {
-            for f in rijke::fmu::package_all(&out_dir).map_err(anyhow::Error::msg)? {
+            for f in rijke::package::package_all(&out_dir)
+                .map_err(anyhow::Error::msg)?
+                .all()
+            {
                 let size = std::fs::metadata(&f).map(|m| m.len()).unwrap_or(0);
                 println!("wrote {} ({:.1} kB)", f.display(), size as f64 / 1e3);
             }
@@ -736,7 +739,7 @@ fn time_arg(flag: &str, text: &str) -> Result<f64> {
 }
 
 fn cosim(args: CosimArgs) -> Result<()> {
-    use rijke::master::{
+    use rijke_master::{
         instance_names, Connection, CosimConfig, Fmu, LogRecord, Progress, Simulation, StartValue,
     };
     use std::io::IsTerminal;
@@ -786,7 +789,7 @@ fn cosim(args: CosimArgs) -> Result<()> {
         .map(|(p, f)| (p.as_path(), f.description()))
         .collect();
     let names = instance_names(&named);
-    let default = |pick: fn(&rijke::master::DefaultExperiment) -> Option<f64>| {
+    let default = |pick: fn(&rijke_master::DefaultExperiment) -> Option<f64>| {
         fmus.iter()
             .find_map(|f| f.description().default_experiment.as_ref().and_then(pick))
     };
@@ -820,9 +823,10 @@ fn cosim(args: CosimArgs) -> Result<()> {
     let log_all = args.log;
     let log_bar = bar.clone();
     config.log_sink = Some(Arc::new(move |r: &LogRecord| {
-        use rijke_fmi2::types::fmi2Status;
-        if log_all || r.status == Some(fmi2Status::fmi2Warning) {
-            let status = r.status.map_or("invalid status", |s| s.name());
+        if log_all || r.status == Some(rijke_master::Status::Warning) {
+            let status = r
+                .status
+                .map_or("invalid status".to_string(), |s| format!("{s:?}"));
             let line = format!("[{}] {status} {}: {}", r.instance, r.category, r.message);
             match &log_bar {
                 Some(pb) => pb.suspend(|| eprintln!("{line}")),

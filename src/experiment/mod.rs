@@ -4,5 +4,4 @@
 pub mod analysis;
 pub mod report;
 pub mod scenario;
-#[cfg(feature = "master")]
 pub mod through_master;

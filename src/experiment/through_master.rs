@@ -2,7 +2,7 @@
 
 use super::analysis::Trace;
 use super::scenario::{Scenario, STEP};
-use crate::master::{CosimConfig, Progress, Simulation, StartValue};
+use rijke_master::{CosimConfig, Progress, Simulation, StartValue};
 use std::path::Path;
 
 const PLANT: &str = "AnnularRijke";

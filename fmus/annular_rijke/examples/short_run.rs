@@ -15,7 +15,7 @@
 #![cfg(all(target_os = "linux", target_arch = "x86_64"))]
 
 use libloading::Library;
-use rijke_fmi2::types::*;
+use rijke_fmi_export::fmi2::types::*;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::PathBuf;
 use std::ptr;
@@ -230,12 +230,12 @@ fn main() {
     };
     let plant = Fmu::new(
         &plib,
-        &rijke_fmi2::guid::<rijke::fmu::plant::AnnularRijke>(),
+        &rijke_fmi_export::fmi2::guid::<rijke_fmu_models::plant::AnnularRijke>(),
         None,
     );
     let ctl = Fmu::new(
         &clib,
-        &rijke_fmi2::guid::<rijke::fmu::controller::ModalLqg>(),
+        &rijke_fmi_export::fmi2::guid::<rijke_fmu_models::controller::ModalLqg>(),
         Some(format!(
             "file://{}",
             std::fs::canonicalize(&res).unwrap().display()

@@ -6,8 +6,8 @@
 mod common;
 
 use common::*;
-use rijke::fmu::plant::AnnularRijke;
-use rijke_fmi2::types::*;
+use rijke_fmi_export::fmi2::types::*;
+use rijke_fmu_models::plant::AnnularRijke;
 use std::ptr;
 
 fn grow_kib(before: usize) -> i64 {
@@ -17,7 +17,7 @@ fn grow_kib(before: usize) -> i64 {
 #[test]
 fn no_growth_of_resident_memory() {
     let api = api_of(&own_so("AnnularRijke"));
-    let guid = rijke_fmi2::guid::<AnnularRijke>();
+    let guid = rijke_fmi_export::fmi2::guid::<AnnularRijke>();
     let cycle = || {
         let f = Fmu::new(api, &guid, None);
         // exercise the cheap paths too: a set, an FMU state, a log message

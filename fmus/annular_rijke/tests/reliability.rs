@@ -10,10 +10,10 @@
 mod common;
 
 use common::*;
-use rijke::fmu::plant::{AnnularRijke, PlantVars};
-use rijke_fmi2::types::*;
-use rijke_fmi2::vars::Layout;
-use rijke_fmi2::Variables;
+use rijke_fmi_export::fmi2::types::*;
+use rijke_fmi_export::Layout;
+use rijke_fmi_export::Variables;
+use rijke_fmu_models::plant::{AnnularRijke, PlantVars};
 use std::ffi::{c_int, CString};
 use std::ptr;
 use std::sync::OnceLock;
@@ -30,7 +30,7 @@ fn vr(name: &str) -> u32 {
 }
 
 fn guid() -> String {
-    rijke_fmi2::guid::<AnnularRijke>()
+    rijke_fmi_export::fmi2::guid::<AnnularRijke>()
 }
 
 fn api() -> Api {
@@ -85,13 +85,26 @@ fn check_normal_run(f: &Fmu, what: &str) {
 }
 
 // ---------------------------------------------------------------------------------------
-// Blob crafting (the serialized format is documented in rijke_fmi2::state; a master could
+// Blob crafting (the serialized format is documented in rijke_fmi_export::state; a master could
 // produce any of these, the checksum is not a security feature).
 
-fn craft(blob: &[u8], edit: impl FnOnce(&mut rijke_fmi2::state::Snapshot)) -> Vec<u8> {
-    let mut s = rijke_fmi2::state::deserialize(blob, &guid(), layout()).expect("valid blob");
+fn craft(
+    blob: &[u8],
+    edit: impl FnOnce(&mut rijke_fmi_export::core::snapshot::Snapshot),
+) -> Vec<u8> {
+    let mut s = rijke_fmi_export::core::snapshot::deserialize(
+        blob,
+        rijke_fmi_export::core::snapshot::MAGIC_FMI2,
+        &guid(),
+        layout(),
+    )
+    .expect("valid blob");
     edit(&mut s);
-    rijke_fmi2::state::serialize(&s, &guid())
+    rijke_fmi_export::core::snapshot::serialize(
+        &s,
+        rijke_fmi_export::core::snapshot::MAGIC_FMI2,
+        &guid(),
+    )
 }
 
 /// Replace every number in every array named "z" of the model's JSON state by `x`.
@@ -1070,10 +1083,10 @@ fn bad_parameters() {
     let reals: Vec<String> = (0..layout().scalars.len() as u32)
         .filter_map(|v| {
             let (d, e) = layout().lookup(v)?;
-            (d.kind == rijke_fmi2::VarKind::Real
+            (d.kind == rijke_fmi_export::VarKind::Real
                 && matches!(
                     d.causality,
-                    rijke_fmi2::Causality::Parameter | rijke_fmi2::Causality::Input
+                    rijke_fmi_export::Causality::Parameter | rijke_fmi_export::Causality::Input
                 ))
             .then(|| d.element_name(e))
         })
@@ -1371,7 +1384,7 @@ fn fmu_state_round_trips() {
     let gl = u32::from_le_bytes(foreign[12..16].try_into().unwrap()) as usize;
     foreign[16..16 + gl].copy_from_slice(&vec![b'0'; gl]);
     let n = foreign.len();
-    let sum = rijke_fmi2::state::fnv1a64(&foreign[..n - 8]);
+    let sum = rijke_fmi_export::core::hash::checksum64(&foreign[..n - 8]);
     foreign[n - 8..].copy_from_slice(&sum.to_le_bytes());
     g.rec.clear();
     assert_eq!(g.deserialize(&foreign, &mut st), ERROR);
@@ -1387,7 +1400,7 @@ fn fmu_state_round_trips() {
 fn controller_blob_into_plant() {
     let so = build_other("modal-lqg-fmu", "ModalLQG");
     let capi = api_of(&so);
-    let cguid = rijke_fmi2::guid::<rijke::fmu::controller::ModalLqg>();
+    let cguid = rijke_fmi_export::fmi2::guid::<rijke_fmu_models::controller::ModalLqg>();
     let dir = std::env::temp_dir().join(format!("rijke-rel-plant-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let design = rijke_model::control::design::design(&rijke_model::rig::RigParams::hot()).unwrap();

@@ -1,4 +1,6 @@
-//! ModalLQG.fmu: the model lives in `rijke::fmu::controller`, the FMI layer in `rijke-fmi2`.
+//! ModalLQG.fmu (FMI 2.0 and 3.0 from one binary): the model lives in
+//! `rijke_fmu_models::controller`, the FMI faces in `rijke-fmi-export`.
 #![allow(non_snake_case)]
 
-rijke_fmi2::export_fmi2!(rijke::fmu::controller::ModalLqg);
+rijke_fmi_export::export_fmi2!(rijke_fmu_models::controller::ModalLqg);
+rijke_fmi_export::export_fmi3!(rijke_fmu_models::controller::ModalLqg);

@@ -8,10 +8,10 @@
 mod common;
 
 use common::*;
-use rijke::fmu::controller::{ControllerVars, ModalLqg};
-use rijke_fmi2::types::*;
-use rijke_fmi2::vars::Layout;
-use rijke_fmi2::Variables;
+use rijke_fmi_export::fmi2::types::*;
+use rijke_fmi_export::Layout;
+use rijke_fmi_export::Variables;
+use rijke_fmu_models::controller::{ControllerVars, ModalLqg};
 use std::ffi::c_int;
 use std::path::{Path, PathBuf};
 use std::ptr;
@@ -29,7 +29,7 @@ fn vr(name: &str) -> u32 {
 }
 
 fn guid() -> String {
-    rijke_fmi2::guid::<ModalLqg>()
+    rijke_fmi_export::fmi2::guid::<ModalLqg>()
 }
 
 fn api() -> Api {
@@ -106,10 +106,23 @@ fn check_normal_run(f: &Fmu, what: &str) {
     assert_eq!(run(f, 0.0, 0, 20).0, reference(20), "{what}");
 }
 
-fn craft(blob: &[u8], edit: impl FnOnce(&mut rijke_fmi2::state::Snapshot)) -> Vec<u8> {
-    let mut s = rijke_fmi2::state::deserialize(blob, &guid(), layout()).expect("valid blob");
+fn craft(
+    blob: &[u8],
+    edit: impl FnOnce(&mut rijke_fmi_export::core::snapshot::Snapshot),
+) -> Vec<u8> {
+    let mut s = rijke_fmi_export::core::snapshot::deserialize(
+        blob,
+        rijke_fmi_export::core::snapshot::MAGIC_FMI2,
+        &guid(),
+        layout(),
+    )
+    .expect("valid blob");
     edit(&mut s);
-    rijke_fmi2::state::serialize(&s, &guid())
+    rijke_fmi_export::core::snapshot::serialize(
+        &s,
+        rijke_fmi_export::core::snapshot::MAGIC_FMI2,
+        &guid(),
+    )
 }
 
 fn load_blob(f: &Fmu, blob: &[u8]) -> c_int {
@@ -433,7 +446,7 @@ fn fmu_state() {
         (
             "output v_act[1] = NaN",
             craft(&blob, |s| {
-                s.values[vr("v_act[1]") as usize] = rijke_fmi2::Value::Real(f64::NAN)
+                s.values[vr("v_act[1]") as usize] = rijke_fmi_export::Value::Real(f64::NAN)
             }),
             ERROR,
             "not finite",
@@ -441,7 +454,7 @@ fn fmu_state() {
         (
             "input p_mic[1] = Inf",
             craft(&blob, |s| {
-                s.values[vr("p_mic[1]") as usize] = rijke_fmi2::Value::Real(f64::INFINITY)
+                s.values[vr("p_mic[1]") as usize] = rijke_fmi_export::Value::Real(f64::INFINITY)
             }),
             ERROR,
             "not finite",

@@ -15,10 +15,11 @@ fn main() -> std::io::Result<()> {
         .and_then(|p| p.parent())
         .map(|p| p.join("libtoy_lowpass.so"))
         .expect("target directory");
-    let xml = rijke_fmi2::model_description_xml::<toy_lowpass::LowPass>();
-    let id = <toy_lowpass::LowPass as rijke_fmi2::CoSimModel>::INFO.model_identifier;
+    let xml = rijke_fmi_export::fmi2::model_description_xml::<toy_lowpass::LowPass>();
+    let id = <toy_lowpass::LowPass as rijke_fmi_export::CoSimModel>::INFO.model_identifier;
     let doc = "<html><body><h1>toy_lowpass</h1><p>y' = (u - y)/tau, integrated exactly.</p></body></html>";
-    rijke_fmi2::package::write_fmu(
+    rijke_fmi_export::package::write_fmu(
+        rijke_fmi_export::package::FmiVersion::V2,
         &out,
         id,
         &xml,

@@ -2,9 +2,9 @@
 //! communication step (`y <- u + (y - u) * exp(-h / tau)` with `u` held), plus a step counter.
 //! It exists to test the rijke-fmi2 export layer end to end.
 
-use rijke_fmi2::{units, CoSimModel, Context, DefaultExperiment, ModelInfo, StepResult};
+use rijke_fmi_export::{units, CoSimModel, Context, DefaultExperiment, ModelInfo, StepResult};
 
-rijke_fmi2::variables! {
+rijke_fmi_export::variables! {
     /// Variables of the low-pass FMU.
     pub struct LowPassVars {
         /// Time constant.
@@ -145,4 +145,5 @@ impl CoSimModel for LowPass {
     }
 }
 
-rijke_fmi2::export_fmi2!(LowPass);
+rijke_fmi_export::export_fmi2!(LowPass);
+rijke_fmi_export::export_fmi3!(LowPass);

@@ -9,10 +9,10 @@
 #![cfg(all(target_os = "linux", target_arch = "x86_64"))]
 
 use libloading::Library;
-use rijke_fmi2::types::fmi2Status::{self, *};
-use rijke_fmi2::types::*;
-use rijke_fmi2::vars::Layout;
-use rijke_fmi2::Variables;
+use rijke_fmi_export::fmi2::types::fmi2Status::{self, *};
+use rijke_fmi_export::fmi2::types::*;
+use rijke_fmi_export::Layout;
+use rijke_fmi_export::Variables;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::PathBuf;
 use std::ptr;
@@ -104,7 +104,7 @@ fn vr(name: &str) -> u32 {
 }
 
 fn guid() -> String {
-    rijke_fmi2::guid::<toy_lowpass::LowPass>()
+    rijke_fmi_export::fmi2::guid::<toy_lowpass::LowPass>()
 }
 
 /// The loaded library and one instance with its recorder.
@@ -744,7 +744,7 @@ fn fmu_state_restores_calling_sequence_state() {
 }
 
 fn fnv1a64(data: &[u8]) -> u64 {
-    rijke_fmi2::state::fnv1a64(data)
+    rijke_fmi_export::core::hash::checksum64(data)
 }
 
 #[test]

@@ -5,7 +5,7 @@
 #[test]
 fn checked_in_model_description_is_current() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription.xml");
-    let xml = rijke_fmi2::model_description_xml::<toy_lowpass::LowPass>();
+    let xml = rijke_fmi_export::fmi2::model_description_xml::<toy_lowpass::LowPass>();
     if std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some() {
         std::fs::write(path, &xml).unwrap();
     }
@@ -14,5 +14,5 @@ fn checked_in_model_description_is_current() {
         checked_in == xml,
         "{path} is out of date: rerun with UPDATE_MODEL_DESCRIPTION=1"
     );
-    assert!(xml.contains(&rijke_fmi2::guid::<toy_lowpass::LowPass>()));
+    assert!(xml.contains(&rijke_fmi_export::fmi2::guid::<toy_lowpass::LowPass>()));
 }

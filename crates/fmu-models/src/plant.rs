@@ -1,0 +1,323 @@
+//! The plant FMU model `AnnularRijke`: the time-domain plant of `rijke_model::plant` behind the
+//! FMI variables. Start values come from the library defaults (one source of truth).
+
+use rijke_fmi_export::{
+    units, CoSimModel, Context, DefaultExperiment, ModelInfo, StepResult, UnitDef,
+};
+use rijke_model::plant::{Plant, PlantConfig, PlantState};
+use rijke_model::rig::params::{Annulus, Speakers, Tube};
+use rijke_model::rig::RigParams;
+
+fn tube() -> Tube {
+    Tube::default()
+}
+fn annulus() -> Annulus {
+    Annulus::default()
+}
+fn speakers() -> Speakers {
+    Speakers::default()
+}
+fn plant() -> PlantConfig {
+    PlantConfig::default()
+}
+
+rijke_fmi_export::variables! {
+    /// Variables of the AnnularRijke FMU.
+    pub struct PlantVars {
+        v_act: [Real; 6] { causality: input, unit: "V", start: 0.0, min: -1e3, max: 1e3,
+            description: "Speaker voltage; speaker j at 30 + (j-1) 60 deg" },
+        p_mic: [Real; 12] { causality: output, unit: "Pa", depends_on: [],
+            description: "Acoustic pressure at microphone k (tube k at (k-1) 30 deg, 45 mm upstream of the grid)" },
+        p_m5c: Real { causality: output, unit: "Pa", depends_on: [],
+            description: "Modal pressure cos m=5: e_mic(cos 5)^T p_mic" },
+        p_m5s: Real { causality: output, unit: "Pa", depends_on: [],
+            description: "Modal pressure sin m=5: e_mic(sin 5)^T p_mic" },
+        p_m6c: Real { causality: output, unit: "Pa", depends_on: [],
+            description: "Modal pressure cos m=6: e_mic(cos 6)^T p_mic" },
+        hot: Boolean { causality: parameter, start: true,
+            description: "Heating grids on (T_ds downstream); off: the downstream gas is at T_us" },
+        T_us: Real { causality: parameter, unit: "K", start: tube().t_us, min: 100.0, max: 2000.0,
+            description: "Upstream (cold) gas temperature" },
+        T_ds: Real { causality: parameter, unit: "K", start: tube().t_ds, min: 100.0, max: 2000.0,
+            description: "Downstream (hot) gas temperature, grids and annulus (used when hot)" },
+        ct: Real { causality: parameter, unit: "s", start: tube().ct, min: 1e-6, max: 1.0,
+            description: "Heat-release time constant of F(s) = 0.5/(1 + s ct)" },
+        alpha: Real { causality: parameter, unit: "1", start: annulus().alpha, min: 0.0, max: 1.0,
+            description: "Annulus modal damping factor: alpha_ml = alpha omega_ml" },
+        u_sat: Real { causality: parameter, unit: "m/s", start: plant().u_sat, min: 1e-6, max: 100.0,
+            description: "Saturation of each grid's heat-release input u_us" },
+        noise_rms: Real { causality: parameter, unit: "m/s", start: plant().noise_rms, min: 0.0, max: 10.0,
+            description: "RMS of the white noise at each grid's downstream velocity (new sample every 1/8192 s)" },
+        noise_seed: Integer { causality: parameter, start: plant().noise_seed as i32, min: 0, max: 2147483647,
+            description: "Seed of the deterministic noise generator" },
+        a0_m5c: Real { causality: parameter, unit: "Pa", start: plant().a0[0], min: -1e5, max: 1e5,
+            description: "Initial amplitude along the unstable cos m=5 eigenvector (phase 0); 0 with the others: start from rest" },
+        a0_m5s: Real { causality: parameter, unit: "Pa", start: plant().a0[1], min: -1e5, max: 1e5,
+            description: "Initial amplitude along the unstable sin m=5 eigenvector, a quarter period behind cos m=5" },
+        a0_m6c: Real { causality: parameter, unit: "Pa", start: plant().a0[2], min: -1e5, max: 1e5,
+            description: "Initial amplitude along the unstable cos m=6 eigenvector (phase 0)" },
+        Lt: Real { causality: parameter, unit: "m", start: tube().lt, min: 0.01, max: 5.0,
+            description: "Tube length, open end to annulus (all tubes)" },
+        xg: Real { causality: parameter, unit: "m", start: tube().xg, min: 0.001, max: 5.0,
+            description: "Grid position from the open end; xm < xg < Lt" },
+        xm: Real { causality: parameter, unit: "m", start: tube().xm, min: 0.001, max: 5.0,
+            description: "Microphone position from the open end; xm < xg" },
+        Rt: Real { causality: parameter, unit: "m", start: tube().rt, min: 0.001, max: 0.5,
+            description: "Tube inner radius" },
+        La: Real { causality: parameter, unit: "m", start: annulus().la, min: 0.01, max: 10.0,
+            description: "Annulus axial length" },
+        R_outer: Real { causality: parameter, unit: "m", start: annulus().r_outer, min: 0.01, max: 10.0,
+            description: "Annulus outer radius; R_inner < R_outer" },
+        R_inner: Real { causality: parameter, unit: "m", start: annulus().r_inner, min: 0.001, max: 10.0,
+            description: "Annulus inner radius" },
+        xsp: Real { causality: parameter, unit: "m", start: speakers().xsp, min: 0.0, max: 10.0,
+            description: "Speaker axial position downstream of the annulus' upstream wall; xsp <= La" },
+        K_speaker: Real { causality: parameter, unit: "m/(s.V)", start: speakers().gain, min: 1e-3, max: 1e6,
+            description: "Speaker gain K of G(s) = K (s/(s + 2 pi 200))^2 exp(-0.6 ms s)" },
+        substeps: Integer { causality: parameter, start: plant().substeps as i32, min: 1, max: 64,
+            description: "Internal steps per 1/8192 s; the saturation excess is held over one internal step" },
+    }
+}
+
+/// Builds the plant configuration from the variables.
+pub fn config(v: &PlantVars) -> PlantConfig {
+    let mut rig = RigParams::hot();
+    let t_ds = if v.hot { v.T_ds } else { v.T_us };
+    rig.set_temperatures(v.T_us, t_ds);
+    rig.for_each_tube(|t| {
+        t.ct = v.ct;
+        t.lt = v.Lt;
+        t.xg = v.xg;
+        t.xm = v.xm;
+        t.rt = v.Rt;
+    });
+    rig.annulus.alpha = v.alpha;
+    rig.annulus.la = v.La;
+    rig.annulus.r_outer = v.R_outer;
+    rig.annulus.r_inner = v.R_inner;
+    rig.speakers.xsp = v.xsp;
+    rig.speakers.gain = v.K_speaker;
+    PlantConfig {
+        rig,
+        u_sat: v.u_sat,
+        noise_rms: v.noise_rms,
+        noise_seed: v.noise_seed as u64,
+        a0: [v.a0_m5c, v.a0_m5s, v.a0_m6c],
+        substeps: v.substeps as usize,
+        ..PlantConfig::default()
+    }
+}
+
+/// Most internal steps one `doStep` may take (2048 s at 8192 Hz, substeps = 1); a longer
+/// step is discarded instead of running for hours (or, for h near f64::MAX, forever).
+pub const MAX_INTERNAL_STEPS: f64 = (1u64 << 24) as f64;
+
+/// The AnnularRijke model: the plant is built at the end of initialization.
+pub struct AnnularRijke {
+    plant: Option<Plant>,
+}
+
+const MODEL_UNITS: &[UnitDef] = &[
+    units::V,
+    units::PA,
+    units::K,
+    units::S,
+    units::M,
+    units::M_PER_S,
+    units::ONE,
+    UnitDef::new("m/(s.V)").kg(-1).m(-1).s(2).a(1),
+];
+
+impl AnnularRijke {
+    fn write_outputs(plant: &Plant, v: &mut PlantVars) {
+        v.p_mic.copy_from_slice(plant.p_mic());
+        let m = plant.modal_pressures();
+        v.p_m5c = m[0];
+        v.p_m5s = m[1];
+        v.p_m6c = m[2];
+    }
+}
+
+impl CoSimModel for AnnularRijke {
+    type Vars = PlantVars;
+    const INFO: ModelInfo = ModelInfo {
+        description:
+            "Annular Rijke tube (Gelbert et al. 2012): 976-state acoustic network of 12 heated \
+                      tubes and an annulus, with heat-release saturation and noise",
+        author: "rijke project",
+        version: env!("CARGO_PKG_VERSION"),
+        license: "MIT",
+        default_experiment: Some(DefaultExperiment {
+            start_time: Some(0.0),
+            stop_time: Some(15.0),
+            tolerance: None,
+            step_size: Some(1.0 / 8192.0),
+        }),
+        log_categories: &[("logModel", "Plant construction and stepping messages")],
+        units: MODEL_UNITS,
+        ..ModelInfo::new("AnnularRijke", "AnnularRijke")
+    };
+
+    fn instantiate(_ctx: &Context) -> Result<Self, String> {
+        Ok(AnnularRijke { plant: None })
+    }
+
+    fn validate(v: &PlantVars) -> Result<(), String> {
+        if v.xm >= v.xg {
+            return Err(format!(
+                "variable 'xm' = {} must be smaller than 'xg' = {} (valid range [0.001, xg))",
+                v.xm, v.xg
+            ));
+        }
+        if v.xg >= v.Lt {
+            return Err(format!(
+                "variable 'xg' = {} must be smaller than 'Lt' = {} (valid range (xm, Lt))",
+                v.xg, v.Lt
+            ));
+        }
+        if v.R_inner >= v.R_outer {
+            return Err(format!(
+                "variable 'R_inner' = {} must be smaller than 'R_outer' = {} (valid range [0.001, R_outer))",
+                v.R_inner, v.R_outer
+            ));
+        }
+        if v.xsp > v.La {
+            return Err(format!(
+                "variable 'xsp' = {} must not exceed 'La' = {} (valid range [0, La])",
+                v.xsp, v.La
+            ));
+        }
+        config(v).validate()
+    }
+
+    fn initialize(
+        &mut self,
+        v: &mut PlantVars,
+        start_time: f64,
+        ctx: &Context,
+    ) -> Result<(), String> {
+        let t0 = std::time::Instant::now();
+        let plant = Plant::new(config(v))?;
+        if start_time != 0.0 {
+            ctx.log(
+                "logModel",
+                &format!("start time {start_time}: the initial state is the state at that time"),
+            );
+        }
+        ctx.log(
+            "logModel",
+            &format!(
+                "plant built in {:.1} ms; components {:?}",
+                t0.elapsed().as_secs_f64() * 1e3,
+                plant.component_sizes()
+            ),
+        );
+        Self::write_outputs(&plant, v);
+        self.plant = Some(plant);
+        Ok(())
+    }
+
+    fn do_step(
+        &mut self,
+        v: &mut PlantVars,
+        _t: f64,
+        h: f64,
+        _ctx: &Context,
+    ) -> Result<StepResult, String> {
+        let plant = self.plant.as_mut().ok_or("the plant is not initialized")?;
+        let internal = h / plant.config().internal_dt();
+        if internal > MAX_INTERNAL_STEPS {
+            return Ok(StepResult::Discard(format!(
+                "communication step {h:e} s needs {internal:e} internal steps, more than \
+                 {MAX_INTERNAL_STEPS}; use shorter steps"
+            )));
+        }
+        // A failed step leaves the plant as it was (Plant::step is atomic).
+        if let Err(e) = plant.step(&v.v_act, h) {
+            return Ok(StepResult::Discard(e));
+        }
+        Self::write_outputs(plant, v);
+        Ok(StepResult::Ok)
+    }
+
+    fn save_state(&self) -> Vec<u8> {
+        match &self.plant {
+            Some(p) => serde_json::to_vec(&SavedPlant {
+                config: p.config().clone(),
+                state: p.state(),
+            })
+            .unwrap_or_default(),
+            None => Vec::new(),
+        }
+    }
+
+    /// Restores a plant saved by [`save_state`](Self::save_state). The saved configuration
+    /// decides which plant the state belongs to: an instance that has no plant yet (fresh,
+    /// reset) or one built from other parameters gets the saved plant rebuilt first.
+    fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        if bytes.is_empty() {
+            self.plant = None;
+            return Ok(());
+        }
+        let saved: SavedPlant =
+            serde_json::from_slice(bytes).map_err(|e| format!("plant state is malformed: {e}"))?;
+        match &mut self.plant {
+            Some(p) if *p.config() == saved.config => p.restore(&saved.state),
+            _ => {
+                let mut p = Plant::new(saved.config)?;
+                p.restore(&saved.state)?;
+                self.plant = Some(p);
+                Ok(())
+            }
+        }
+    }
+}
+
+/// The model part of an FMU state: the plant's configuration and its evolving state.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SavedPlant {
+    config: PlantConfig,
+    state: PlantState,
+}
+
+/// Introduction of the plant's `documentation/index.html`.
+pub const DOCUMENTATION: &str = r#"
+<p>The annular Rijke tube of Gelbert, Moeck, Paschereit and King, <i>Feedback control of unstable
+thermoacoustic modes in an annular Rijke tube</i>, Control Engineering Practice 20 (2012) 770-782:
+twelve tubes with heating grids feed one annulus. The acoustic network has 976 states
+(12 x (7 + 8 + 1 + 16) tube states, 550 annulus states, 6 x 7 speaker states); with the grids hot,
+cos/sin m = 5 (557 Hz) and cos m = 6 (560 Hz) are unstable with growth rates of 0.31 and 0.45 1/s.</p>
+<h2>Model</h2>
+<ul>
+<li>Linear part propagated exactly over each step with the inputs held (matrix exponential per
+decoupled block of the 12-fold rotational symmetry); any positive communication step works.</li>
+<li>Saturation at +-<code>u_sat</code> of each grid's heat-release input: the linear loop stays
+inside the exact propagation and only the dead-zone excess u_us - sat(u_us) is fed back, held
+over an internal step of 1/8192 s / <code>substeps</code>.</li>
+<li>White noise of RMS <code>noise_rms</code> at each grid's downstream velocity, a new
+independent sample per tube every 1/8192 s of absolute time, deterministic for a given
+<code>noise_seed</code>.</li>
+<li>Initial state along the unstable eigenvectors of cos 5, sin 5, cos 6, scaled to
+<code>a0_*</code> Pa of modal pressure; sin 5 starts a quarter period behind cos 5 (a spinning
+start). All zero: start from rest.</li>
+<li>Outputs at a communication point depend on the state only (no direct feedthrough from
+<code>v_act</code>).</li>
+</ul>
+<h2>Limits</h2>
+<ul>
+<li>Parameters are fixed (set before initialization); geometry requires xm &lt; xg &lt; Lt,
+R_inner &lt; R_outer, xsp &lt;= La.</li>
+<li>The rig is symmetric in this FMU (one value per parameter for all tubes).</li>
+<li>Without control the model has two stable limit cycles (cos m = 6 alone, or a spinning m = 5
+pair); the paper's experiment shows both mixed, which this model has no coupling to produce.</li>
+</ul>
+<h2>Deviations from the paper</h2>
+<ul>
+<li>Geometry reconstructed (tube length 0.290 m and grid position 0.090 m calibrated): m = 0 and
+m = 1 sit about 13 and 7 Hz above the paper's 162 and 234 Hz.</li>
+<li>Speaker-to-microphone propagation delay 0.75 ms instead of 0.61 ms.</li>
+<li>Radiation impedance realised as Z(s) = M s Rr/(M s + Rr) (same low-frequency expansion as
+the paper's improper Z = He^2/4 + i 0.6133 He).</li>
+<li>The noise level and the initial perturbation are not given by the paper.</li>
+</ul>
+"#;

@@ -1,1 +1,0 @@
-//! FMI 2.0 Co-Simulation export layer (in progress)

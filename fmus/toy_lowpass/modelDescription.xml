@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ToyLowPass" guid="{62e767be-575a-0915-3c73-9868f8a8891e}" description="First-order low-pass filter (toy FMU of rijke-fmi2)" author="rijke" version="0.1.0" generationTool="rijke-fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ToyLowPass" guid="{7d3412fe-a30e-fe62-f3b8-145a6c8cb3e2}" description="First-order low-pass filter (toy FMU of rijke-fmi-export)" author="rijke" version="0.1.0" generationTool="rijke-fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="toy_lowpass" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">

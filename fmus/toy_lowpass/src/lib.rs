@@ -1,6 +1,6 @@
 //! Toy FMU: first-order low-pass `y' = (u - y) / tau`, integrated exactly over each
 //! communication step (`y <- u + (y - u) * exp(-h / tau)` with `u` held), plus a step counter.
-//! It exists to test the rijke-fmi2 export layer end to end.
+//! It exists to test the rijke-fmi-export layer (both faces) end to end.
 
 use rijke_fmi_export::{units, CoSimModel, Context, DefaultExperiment, ModelInfo, StepResult};
 
@@ -46,7 +46,7 @@ impl LowPass {
 impl CoSimModel for LowPass {
     type Vars = LowPassVars;
     const INFO: ModelInfo = ModelInfo {
-        description: "First-order low-pass filter (toy FMU of rijke-fmi2)",
+        description: "First-order low-pass filter (toy FMU of rijke-fmi-export)",
         author: "rijke",
         version: "0.1.0",
         default_experiment: Some(DefaultExperiment {

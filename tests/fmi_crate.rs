@@ -126,3 +126,150 @@ fn fmi_crate_run_of_the_fmus_equals_the_in_process_run() {
         }
     }
 }
+
+/// The FMI 3.0 FMUs through the `fmi` crate's FMI 3 importer: arrays (`p_mic` Float64[12],
+/// `v_act` Float64[6]) travel whole, the run reproduces the in-process one bit for bit.
+#[test]
+fn fmi_crate_fmi3_run_of_the_fmus_equals_the_in_process_run() {
+    use fmi::fmi3::import::Fmi3Import;
+    use fmi::fmi3::{CoSimulation as Cs3, Common as Common3, Fmi3Model, GetSet};
+
+    let dir = rijke::package::target_dir().join("fmu-test-fmi3");
+    let files = rijke::package::package_all(&dir).expect("packaging the FMUs");
+    let t_on = [0.6, 1.0, 0.2];
+    let stop = 1.5;
+    let plant_fmu: Fmi3Import =
+        fmi::import::from_path(lowercase_base_units(&files.fmi3[0])).unwrap();
+    let ctl_fmu: Fmi3Import = fmi::import::from_path(lowercase_base_units(&files.fmi3[1])).unwrap();
+    let vr = |import: &Fmi3Import, name: &str| -> u32 {
+        import
+            .model_description()
+            .model_variables
+            .find_by_name(name)
+            .unwrap_or_else(|| panic!("no variable {name}"))
+            .value_reference()
+    };
+    let mut plant = plant_fmu
+        .instantiate_cs("plant", false, false, false, false, &[])
+        .unwrap();
+    let mut ctl = ctl_fmu
+        .instantiate_cs("controller", false, false, false, false, &[])
+        .unwrap();
+    for (m, t) in MODES.iter().zip(t_on) {
+        let e = vr(&ctl_fmu, &format!("enable_{m}"));
+        GetSet::set_boolean(&mut ctl, &[e], &[true]).unwrap();
+        let v = vr(&ctl_fmu, &format!("t_on_{m}"));
+        GetSet::set_float64(&mut ctl, &[v], &[t]).unwrap();
+    }
+    for i in [&mut plant, &mut ctl] {
+        Common3::enter_initialization_mode(i, None, 0.0, Some(stop)).unwrap();
+        Common3::exit_initialization_mode(i).unwrap();
+    }
+    let (p_out, p_in) = (vr(&plant_fmu, "p_mic"), vr(&ctl_fmu, "p_mic"));
+    let (v_out, v_in) = (vr(&ctl_fmu, "v_act"), vr(&plant_fmu, "v_act"));
+    let modal_vrs: Vec<u32> = ["p_m5c", "p_m5s", "p_m6c"]
+        .iter()
+        .map(|n| vr(&plant_fmu, n))
+        .collect();
+    let n = (stop / H).round() as usize;
+    let (mut t_rec, mut p3, mut modal) = (Vec::new(), Vec::new(), [vec![], vec![], vec![]]);
+    let (mut p, mut v, mut m) = ([0.0; 12], [0.0; 6], [0.0; 3]);
+    for k in 0..n {
+        let t = k as f64 * H;
+        GetSet::get_float64(&mut plant, &[p_out], &mut p).unwrap();
+        GetSet::get_float64(&mut plant, &modal_vrs, &mut m).unwrap();
+        t_rec.push(t);
+        p3.push(p[2]);
+        for i in 0..3 {
+            modal[i].push(m[i]);
+        }
+        GetSet::set_float64(&mut ctl, &[p_in], &p).unwrap();
+        GetSet::get_float64(&mut ctl, &[v_out], &mut v).unwrap();
+        GetSet::set_float64(&mut plant, &[v_in], &v).unwrap();
+        for i in [&mut plant, &mut ctl] {
+            let (mut event, mut term, mut early, mut last) = (false, false, false, 0.0);
+            Cs3::do_step(i, t, H, true, &mut event, &mut term, &mut early, &mut last).unwrap();
+            assert!(!event && !term && !early && last == t + H);
+        }
+    }
+    Common3::terminate(&mut plant).unwrap();
+    Common3::terminate(&mut ctl).unwrap();
+    drop((plant, ctl));
+
+    let sc = Scenario {
+        t_on: t_on.map(Some),
+        stop,
+        ..Scenario::simulation()
+    };
+    let b = run_in_process(&sc, &design(&RigParams::hot()).unwrap()).unwrap();
+    assert_eq!(t_rec, b.t);
+    for k in 0..n {
+        assert_eq!(
+            p3[k].to_bits(),
+            b.p3[k].to_bits(),
+            "p_mic[3] at t = {}",
+            t_rec[k]
+        );
+        for (i, (a, b)) in modal.iter().zip(&b.modal).enumerate() {
+            assert_eq!(
+                a[k].to_bits(),
+                b[k].to_bits(),
+                "mode {i} at t = {}",
+                t_rec[k]
+            );
+        }
+    }
+}
+
+/// A copy of the FMI 3.0 FMU `fmu` whose description fmi-schema 0.8 (the `fmi` crate's
+/// parser, strict about unknown attributes) can read. Two of its gaps against the v3.0.2
+/// XSD are worked around: it reads `<BaseUnit>` with lowercase `a`/`k` where `fmi3Unit.xsd`
+/// names them `A` and `K`, and its Float64 lacks the `unit` attribute of
+/// `fmi3RealVariableAttributes`. So `A`/`K` are spelled `a`/`k` and the variables' `unit`
+/// attributes dropped; everything else (binary, resources, the instantiation token the
+/// binary checks) is the original's.
+fn lowercase_base_units(fmu: &std::path::Path) -> std::path::PathBuf {
+    use std::io::{Read, Write};
+    let mut zin = zip::ZipArchive::new(std::fs::File::open(fmu).unwrap()).unwrap();
+    let out = fmu.with_extension("fmi-crate.fmu");
+    let mut zout = zip::ZipWriter::new(std::fs::File::create(&out).unwrap());
+    for i in 0..zin.len() {
+        let mut f = zin.by_index(i).unwrap();
+        let name = f.name().unwrap().to_string();
+        let opts = zip::write::SimpleFileOptions::default()
+            .unix_permissions(f.unix_mode().unwrap_or(0o644));
+        if f.is_dir() {
+            zout.add_directory(name, opts).unwrap();
+            continue;
+        }
+        let mut data = Vec::new();
+        f.read_to_end(&mut data).unwrap();
+        if name == "modelDescription.xml" {
+            let xml = String::from_utf8(data).unwrap();
+            let fixed: Vec<String> = xml
+                .lines()
+                .map(|l| {
+                    let t = l.trim_start();
+                    if t.starts_with("<BaseUnit") {
+                        l.replace(" A=\"", " a=\"").replace(" K=\"", " k=\"")
+                    } else if t.starts_with("<Float64") {
+                        match l.find(" unit=\"") {
+                            Some(i) => {
+                                let end = i + 7 + l[i + 7..].find('"').unwrap() + 1;
+                                format!("{}{}", &l[..i], &l[end..])
+                            }
+                            None => l.to_string(),
+                        }
+                    } else {
+                        l.to_string()
+                    }
+                })
+                .collect();
+            data = (fixed.join("\n") + "\n").into_bytes();
+        }
+        zout.start_file(name, opts).unwrap();
+        zout.write_all(&data).unwrap();
+    }
+    zout.finish().unwrap();
+    out
+}

@@ -3,6 +3,7 @@
 //! models in `rijke-fmu-models`, the FMI faces in `rijke-fmi-export`, the master in
 //! `rijke-master`.
 
+pub mod commands;
 pub mod experiment;
 pub mod package;
 pub mod plot;

@@ -8,8 +8,10 @@ use rijke_fmi_sys::{fmi2, fmi3};
 use std::ffi::c_char;
 use std::path::{Path, PathBuf};
 
-/// The resolved functions of one FMI version.
+/// The resolved functions of one FMI version. Copied once into each instance, so that a
+/// call is one indirect jump (the size difference of the two tables is irrelevant).
 #[derive(Clone, Copy)]
+#[allow(clippy::large_enum_variant)]
 pub(crate) enum Api {
     V2(fmi2::Functions),
     V3(fmi3::Functions),

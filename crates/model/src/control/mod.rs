@@ -4,6 +4,7 @@ pub mod closed_loop;
 pub mod design;
 pub mod discrete;
 pub mod modal;
+pub mod report;
 pub mod synth;
 
 pub use design::{design, design_with, Design, ModeDesign};

@@ -477,122 +477,20 @@ impl Simulation {
     /// recorded variables (errors name the offending argument).
     pub fn new(fmus: Vec<(String, Arc<Fmu>)>, config: CosimConfig) -> Result<Simulation> {
         let steps = config.steps()?;
-        if fmus.is_empty() {
-            return Err(Error::Config("no FMU to simulate".to_string()));
-        }
-        let mut seen = HashSet::new();
-        for (n, _) in &fmus {
-            if n.is_empty() || n.contains('.') {
-                return Err(Error::Config(format!(
-                    "instance name '{n}': must be non-empty and contain no '.'"
-                )));
-            }
-            if !seen.insert(n.clone()) {
-                return Err(Error::Config(format!("instance name '{n}' is used twice")));
-            }
-        }
+        check_instance_names(&fmus)?;
         let models: Vec<(&str, &ModelDescription)> = fmus
             .iter()
             .map(|(n, f)| (n.as_str(), f.description()))
             .collect();
         let resolver = Resolver { models: &models };
-
-        // Start values.
-        let mut starts = Vec::new();
-        for sv in &config.start_values {
-            let what = format!("start value '{sv}'");
-            let (slot, r) = resolver.resolve(&sv.variable, &what)?;
-            let value = Value::parse(slot.ty, &sv.value).ok_or_else(|| {
-                Error::Config(format!(
-                    "{what}: '{}' is not a {:?} value",
-                    sv.value, slot.ty
-                ))
-            })?;
-            starts.push((r, value));
-        }
-
-        // Connections.
+        let starts = resolver.start_values(&config.start_values)?;
         let mut connections = config.connections.clone();
         if config.connect_by_name {
             connections.extend(connections_by_name(&models, &config.connections)?);
         }
-        let mut from_slots = Vec::new();
-        let mut to_slots = Vec::new();
-        let mut targets: HashMap<VarRef, &Connection> = HashMap::new();
-        for c in &connections {
-            let what = format!("connection '{c}'");
-            let from = resolver.qualified(&c.from, &what)?;
-            let to = resolver.qualified(&c.to, &what)?;
-            let (fv, tv) = (
-                models[from.inst]
-                    .1
-                    .variable(&c.from.name)
-                    .expect("resolved"),
-                models[to.inst].1.variable(&c.to.name).expect("resolved"),
-            );
-            if fv.causality != Causality::Output {
-                return Err(Error::Config(format!(
-                    "{what}: {} is not an output",
-                    c.from
-                )));
-            }
-            if tv.causality != Causality::Input {
-                return Err(Error::Config(format!("{what}: {} is not an input", c.to)));
-            }
-            if from.inst == to.inst {
-                return Err(Error::Config(format!(
-                    "{what}: connects an FMU to itself (not supported by this master)"
-                )));
-            }
-            let num = |t: VarType| match t {
-                VarType::Enumeration => VarType::Integer,
-                t => t,
-            };
-            if num(from.ty) != num(to.ty) || !recordable(from.ty) {
-                return Err(Error::Config(format!(
-                    "{what}: cannot connect a {:?} output to a {:?} input",
-                    from.ty, to.ty
-                )));
-            }
-            if let Some(prev) = targets.insert(c.to.clone(), c) {
-                return Err(Error::Config(format!(
-                    "input {} is connected twice: '{prev}' and '{c}'",
-                    c.to
-                )));
-            }
-            from_slots.push(from);
-            to_slots.push(to);
-        }
+        let (from_slots, to_slots) = resolver.connections(&connections)?;
+        let (record_labels, record_slots) = resolver.recorded(config.record.as_deref())?;
 
-        // Recorded variables.
-        let (record_labels, record_slots): (Vec<String>, Vec<Slot>) = match &config.record {
-            Some(list) => {
-                let mut v = Vec::new();
-                for r in list {
-                    let what = format!("recorded variable '{r}'");
-                    let (slot, _) = resolver.resolve(r, &what)?;
-                    if !recordable(slot.ty) {
-                        return Err(Error::Config(format!(
-                            "{what}: {:?} variables cannot be recorded",
-                            slot.ty
-                        )));
-                    }
-                    v.push((r.clone(), slot));
-                }
-                v.into_iter().unzip()
-            }
-            None => models
-                .iter()
-                .enumerate()
-                .flat_map(|(i, (n, d))| {
-                    d.outputs()
-                        .filter(|v| recordable(v.var_type))
-                        .map(move |v| (format!("{n}.{}", v.name), Slot::of(i, v)))
-                })
-                .unzip(),
-        };
-
-        // Instantiate.
         let options = InstanceOptions {
             logging_on: config.logging_on,
             sink: config.log_sink.clone(),
@@ -819,6 +717,131 @@ impl Simulation {
             i.free_state(s)?;
         }
         Ok(())
+    }
+}
+
+/// Instance names must be non-empty, free of '.', and unique.
+fn check_instance_names(fmus: &[(String, Arc<Fmu>)]) -> Result<()> {
+    if fmus.is_empty() {
+        return Err(Error::Config("no FMU to simulate".to_string()));
+    }
+    let mut seen = HashSet::new();
+    for (n, _) in fmus {
+        if n.is_empty() || n.contains('.') {
+            return Err(Error::Config(format!(
+                "instance name '{n}': must be non-empty and contain no '.'"
+            )));
+        }
+        if !seen.insert(n.clone()) {
+            return Err(Error::Config(format!("instance name '{n}' is used twice")));
+        }
+    }
+    Ok(())
+}
+
+impl Resolver<'_> {
+    /// The start values, resolved and parsed by their variables' types.
+    fn start_values(&self, list: &[StartValue]) -> Result<Vec<(VarRef, Value)>> {
+        let mut starts = Vec::new();
+        for sv in list {
+            let what = format!("start value '{sv}'");
+            let (slot, r) = self.resolve(&sv.variable, &what)?;
+            let value = Value::parse(slot.ty, &sv.value).ok_or_else(|| {
+                Error::Config(format!(
+                    "{what}: '{}' is not a {:?} value",
+                    sv.value, slot.ty
+                ))
+            })?;
+            starts.push((r, value));
+        }
+
+        Ok(starts)
+    }
+
+    /// The source and target slots of `connections` (output -> input, matching types, one
+    /// source per input).
+    fn connections(&self, connections: &[Connection]) -> Result<(Vec<Slot>, Vec<Slot>)> {
+        let models = self.models;
+        let mut from_slots = Vec::new();
+        let mut to_slots = Vec::new();
+        let mut targets: HashMap<VarRef, &Connection> = HashMap::new();
+        for c in connections {
+            let what = format!("connection '{c}'");
+            let from = self.qualified(&c.from, &what)?;
+            let to = self.qualified(&c.to, &what)?;
+            let (fv, tv) = (
+                models[from.inst]
+                    .1
+                    .variable(&c.from.name)
+                    .expect("resolved"),
+                models[to.inst].1.variable(&c.to.name).expect("resolved"),
+            );
+            if fv.causality != Causality::Output {
+                return Err(Error::Config(format!(
+                    "{what}: {} is not an output",
+                    c.from
+                )));
+            }
+            if tv.causality != Causality::Input {
+                return Err(Error::Config(format!("{what}: {} is not an input", c.to)));
+            }
+            if from.inst == to.inst {
+                return Err(Error::Config(format!(
+                    "{what}: connects an FMU to itself (not supported by this master)"
+                )));
+            }
+            let num = |t: VarType| match t {
+                VarType::Enumeration => VarType::Integer,
+                t => t,
+            };
+            if num(from.ty) != num(to.ty) || !recordable(from.ty) {
+                return Err(Error::Config(format!(
+                    "{what}: cannot connect a {:?} output to a {:?} input",
+                    from.ty, to.ty
+                )));
+            }
+            if let Some(prev) = targets.insert(c.to.clone(), c) {
+                return Err(Error::Config(format!(
+                    "input {} is connected twice: '{prev}' and '{c}'",
+                    c.to
+                )));
+            }
+            from_slots.push(from);
+            to_slots.push(to);
+        }
+
+        Ok((from_slots, to_slots))
+    }
+
+    /// The recorded variables (labels and slots): the given list, or every output.
+    fn recorded(&self, record: Option<&[String]>) -> Result<(Vec<String>, Vec<Slot>)> {
+        let models = self.models;
+        Ok(match record {
+            Some(list) => {
+                let mut v = Vec::new();
+                for r in list {
+                    let what = format!("recorded variable '{r}'");
+                    let (slot, _) = self.resolve(r, &what)?;
+                    if !recordable(slot.ty) {
+                        return Err(Error::Config(format!(
+                            "{what}: {:?} variables cannot be recorded",
+                            slot.ty
+                        )));
+                    }
+                    v.push((r.clone(), slot));
+                }
+                v.into_iter().unzip()
+            }
+            None => models
+                .iter()
+                .enumerate()
+                .flat_map(|(i, (n, d))| {
+                    d.outputs()
+                        .filter(|v| recordable(v.var_type))
+                        .map(move |v| (format!("{n}.{}", v.name), Slot::of(i, v)))
+                })
+                .unzip(),
+        })
     }
 }
 

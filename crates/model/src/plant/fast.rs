@@ -529,155 +529,226 @@ pub struct FastPropagator {
     undoable: bool,
 }
 
+/// The pattern bases: `e_tube[k][b]` (tube k in tube pattern b), `e_sp[j][a]` (speaker j in
+/// speaker pattern a).
+fn pattern_bases() -> ([[f64; N_TUBES]; N_TUBES], [[f64; N_SPEAKERS]; N_SPEAKERS]) {
+    let mut e_tube = [[0.0; N_TUBES]; N_TUBES];
+    for (b, pat) in tube_patterns().into_iter().enumerate() {
+        let e = mic_basis(pat);
+        for k in 0..N_TUBES {
+            e_tube[k][b] = e[k];
+        }
+    }
+    let mut e_sp = [[0.0; N_SPEAKERS]; N_SPEAKERS];
+    for (a, pat) in speaker_patterns().into_iter().enumerate() {
+        let e = act_basis(pat);
+        for j in 0..N_SPEAKERS {
+            e_sp[j][a] = e[j];
+        }
+    }
+    (e_tube, e_sp)
+}
+
+/// The network's physical channel indices: inputs `[v, n, d]`, outputs `[p, u_us]`.
+fn channel_indices(ss: &StateSpace) -> Result<([usize; N_PIN], [usize; N_POUT]), String> {
+    let mut in_idx = [0usize; N_PIN];
+    let mut out_idx = [0usize; N_POUT];
+    for j in 0..N_SPEAKERS {
+        in_idx[PIN_V + j] = find_index(&ss.inputs, &network::v_act(&(j + 1).to_string()))?;
+    }
+    for k in 0..N_TUBES {
+        let l = (k + 1).to_string();
+        in_idx[PIN_N + k] = find_index(&ss.inputs, &network::noise(&l))?;
+        in_idx[PIN_D + k] = find_index(&ss.inputs, &network::excess(&l))?;
+        out_idx[k] = find_index(&ss.outputs, &network::p_mic(&l))?;
+        out_idx[POUT_U + k] = find_index(&ss.outputs, &network::u_us(&l))?;
+    }
+    if in_idx.len() != ss.n_inputs() || out_idx.len() != ss.n_outputs() {
+        return Err("unexpected network channels".into());
+    }
+    Ok((in_idx, out_idx))
+}
+
+/// Input columns and output rows of the pattern channels in the symmetry basis.
+fn pattern_matrices(
+    (bt, ct): (&DMatrix<f64>, &DMatrix<f64>),
+    (in_idx, out_idx): (&[usize; N_PIN], &[usize; N_POUT]),
+    e_tube: &[[f64; N_TUBES]; N_TUBES],
+    e_sp: &[[f64; N_SPEAKERS]; N_SPEAKERS],
+) -> (DMatrix<f64>, DMatrix<f64>) {
+    let n = bt.nrows();
+    let mut b_pat = DMatrix::<f64>::zeros(n, N_PIN);
+    let mut c_pat = DMatrix::<f64>::zeros(N_POUT, n);
+    for a in 0..N_SPEAKERS {
+        for j in 0..N_SPEAKERS {
+            let col = bt.column(in_idx[PIN_V + j]) * e_sp[j][a];
+            b_pat.column_mut(PIN_V + a).axpy(1.0, &col, 1.0);
+        }
+    }
+    for b in 0..N_TUBES {
+        for k in 0..N_TUBES {
+            let e = e_tube[k][b];
+            for base in [PIN_N, PIN_D] {
+                let col = bt.column(in_idx[base + k]) * e;
+                b_pat.column_mut(base + b).axpy(1.0, &col, 1.0);
+            }
+            for base in [0, POUT_U] {
+                for j in 0..n {
+                    c_pat[(base + b, j)] += e * ct[(out_idx[base + k], j)];
+                }
+            }
+        }
+    }
+    (b_pat, c_pat)
+}
+
+/// The direct feedthrough per physical output: `(input, gain)` pairs.
+fn feedthrough(
+    ss: &StateSpace,
+    in_idx: &[usize; N_PIN],
+    out_idx: &[usize; N_POUT],
+) -> Result<Vec<Vec<(usize, f64)>>, String> {
+    let mut feed = vec![Vec::new(); N_POUT];
+    for (o, &oi) in out_idx.iter().enumerate() {
+        for (i, &ii) in in_idx.iter().enumerate() {
+            let v = ss.d[(oi, ii)];
+            if v != 0.0 {
+                if o >= POUT_U && i >= PIN_D {
+                    return Err("u_us has direct feedthrough from the dead-zone input".into());
+                }
+                feed[o].push((i, v));
+            }
+        }
+    }
+    Ok(feed)
+}
+
+/// The partition of the states into units: the feeders (state sets that drive units but do
+/// not depend on them: the speaker-pattern states) and, per unit, its own states with the
+/// feeder it reads (if any). Units are the closures of the tube patterns under "depends
+/// on" (an asymmetric rig couples patterns: their common closure is one unit), then the
+/// closures of what is left.
+type Partition = (Vec<Vec<usize>>, Vec<(Vec<usize>, Option<usize>)>);
+
+/// For each pattern output, the unit computing it and its row there.
+type Owners = [(usize, usize); N_POUT];
+
+fn unit_partition(net: &Network, at: &DMatrix<f64>) -> Result<Partition, String> {
+    let n = at.nrows();
+    let amax = at.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let deps: Vec<Vec<usize>> = (0..n)
+        .map(|i| {
+            (0..n)
+                .filter(|&j| j != i && at[(i, j)].abs() > COUPLING_TOL * amax)
+                .collect()
+        })
+        .collect();
+    let closure = |seed: &[usize]| -> Vec<usize> {
+        let mut inside = vec![false; n];
+        let mut stack: Vec<usize> = seed.to_vec();
+        for &s in seed {
+            inside[s] = true;
+        }
+        while let Some(i) = stack.pop() {
+            for &j in &deps[i] {
+                if !inside[j] {
+                    inside[j] = true;
+                    stack.push(j);
+                }
+            }
+        }
+        (0..n).filter(|&i| inside[i]).collect()
+    };
+    // Tube pattern b: its closure S_b splits into the feeder F_b (states that do not
+    // depend on the pattern: the speaker-pattern states) and the rest R_b.
+    let mut feeders: Vec<Vec<usize>> = Vec::new();
+    let mut specs: Vec<(Vec<usize>, Option<usize>)> = Vec::new();
+    let mut covered = vec![false; n];
+    let mut closures: Vec<Vec<usize>> = Vec::new();
+    for seed in tube_pattern_columns(net) {
+        let s = closure(&seed);
+        if closures.contains(&s) {
+            continue;
+        }
+        closures.push(s.clone());
+        let mut is_seed = vec![false; n];
+        for &i in &seed {
+            is_seed[i] = true;
+        }
+        let (f, r): (Vec<usize>, Vec<usize>) = s
+            .iter()
+            .partition(|&&i| !closure(&[i]).iter().any(|&j| is_seed[j]));
+        for &i in &s {
+            covered[i] = true;
+        }
+        let fi = if f.is_empty() {
+            None
+        } else if let Some(k) = feeders.iter().position(|x| *x == f) {
+            Some(k)
+        } else {
+            feeders.push(f);
+            Some(feeders.len() - 1)
+        };
+        specs.push((r, fi));
+    }
+    for i in 0..n {
+        if !covered[i] {
+            let s = closure(&[i]);
+            for &j in &s {
+                covered[j] = true;
+            }
+            specs.push((s, None));
+        }
+    }
+    let total: usize = feeders.iter().map(|s| s.len()).sum::<usize>()
+        + specs.iter().map(|s| s.0.len()).sum::<usize>();
+    if total > n + n / 2 {
+        return Err(format!(
+            "the units overlap too much ({total} states for {n}): not a symmetric rig"
+        ));
+    }
+    Ok((feeders, specs))
+}
+
 impl FastPropagator {
-    /// Decomposes the (symmetric) network and prepares the step `dt`.
+    /// Decomposes the network and prepares the step `dt`.
     pub fn new(net: &Network, dt: f64) -> Result<Self, String> {
         let ss = &net.ss;
-        let n = ss.order();
         let Transformed { t, at, bt, ct } = Transformed::of(net);
-
-        let mut e_tube = [[0.0; N_TUBES]; N_TUBES];
-        for (b, pat) in tube_patterns().into_iter().enumerate() {
-            let e = mic_basis(pat);
-            for k in 0..N_TUBES {
-                e_tube[k][b] = e[k];
-            }
-        }
-        let mut e_sp = [[0.0; N_SPEAKERS]; N_SPEAKERS];
-        for (a, pat) in speaker_patterns().into_iter().enumerate() {
-            let e = act_basis(pat);
-            for j in 0..N_SPEAKERS {
-                e_sp[j][a] = e[j];
-            }
-        }
-
-        // Physical channel indices [v, n, d] and outputs [p, u_us].
-        let mut in_idx = [0usize; N_PIN];
-        let mut out_idx = [0usize; N_POUT];
-        for j in 0..N_SPEAKERS {
-            in_idx[PIN_V + j] = find_index(&ss.inputs, &network::v_act(&(j + 1).to_string()))?;
-        }
-        for k in 0..N_TUBES {
-            let l = (k + 1).to_string();
-            in_idx[PIN_N + k] = find_index(&ss.inputs, &network::noise(&l))?;
-            in_idx[PIN_D + k] = find_index(&ss.inputs, &network::excess(&l))?;
-            out_idx[k] = find_index(&ss.outputs, &network::p_mic(&l))?;
-            out_idx[POUT_U + k] = find_index(&ss.outputs, &network::u_us(&l))?;
-        }
-        if in_idx.len() != ss.n_inputs() || out_idx.len() != ss.n_outputs() {
-            return Err("unexpected network channels".into());
-        }
-        // Pattern input columns and output rows.
-        let mut b_pat = DMatrix::<f64>::zeros(n, N_PIN);
-        let mut c_pat = DMatrix::<f64>::zeros(N_POUT, n);
-        for a in 0..N_SPEAKERS {
-            for j in 0..N_SPEAKERS {
-                let col = bt.column(in_idx[PIN_V + j]) * e_sp[j][a];
-                b_pat.column_mut(PIN_V + a).axpy(1.0, &col, 1.0);
-            }
-        }
-        for b in 0..N_TUBES {
-            for k in 0..N_TUBES {
-                let e = e_tube[k][b];
-                for base in [PIN_N, PIN_D] {
-                    let col = bt.column(in_idx[base + k]) * e;
-                    b_pat.column_mut(base + b).axpy(1.0, &col, 1.0);
-                }
-                for base in [0, POUT_U] {
-                    for j in 0..n {
-                        c_pat[(base + b, j)] += e * ct[(out_idx[base + k], j)];
-                    }
-                }
-            }
-        }
-        let mut feed = vec![Vec::new(); N_POUT];
-        for (o, &oi) in out_idx.iter().enumerate() {
-            for (i, &ii) in in_idx.iter().enumerate() {
-                let v = ss.d[(oi, ii)];
-                if v != 0.0 {
-                    if o >= POUT_U && i >= PIN_D {
-                        return Err("u_us has direct feedthrough from the dead-zone input".into());
-                    }
-                    feed[o].push((i, v));
-                }
-            }
-        }
-
-        // Units: closures of the tube patterns under "depends on", then of what is left.
-        let amax = at.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let deps: Vec<Vec<usize>> = (0..n)
-            .map(|i| {
-                (0..n)
-                    .filter(|&j| j != i && at[(i, j)].abs() > COUPLING_TOL * amax)
-                    .collect()
-            })
-            .collect();
-        let closure = |seed: &[usize]| -> Vec<usize> {
-            let mut inside = vec![false; n];
-            let mut stack: Vec<usize> = seed.to_vec();
-            for &s in seed {
-                inside[s] = true;
-            }
-            while let Some(i) = stack.pop() {
-                for &j in &deps[i] {
-                    if !inside[j] {
-                        inside[j] = true;
-                        stack.push(j);
-                    }
-                }
-            }
-            (0..n).filter(|&i| inside[i]).collect()
+        let (e_tube, e_sp) = pattern_bases();
+        let (in_idx, out_idx) = channel_indices(ss)?;
+        let (b_pat, c_pat) = pattern_matrices((&bt, &ct), (&in_idx, &out_idx), &e_tube, &e_sp);
+        let feed = feedthrough(ss, &in_idx, &out_idx)?;
+        let (feeders, specs) = unit_partition(net, &at)?;
+        let (units, owner) = Self::units(&at, &b_pat, &c_pat, feeders, specs, dt)?;
+        let mut p = FastPropagator {
+            units,
+            basis: t,
+            e_tube,
+            e_pat: std::array::from_fn(|b| std::array::from_fn(|k| e_tube[k][b])),
+            e_sp,
+            u_phys: [0.0; N_PIN],
+            u_pat: [0.0; N_PIN],
+            y_pat: [0.0; N_POUT],
+            feed,
+            owner,
+            undoable: false,
         };
-        // Tube pattern b: its closure S_b splits into the feeder F_b (states that do not
-        // depend on the pattern: the speaker-pattern states) and the rest R_b.
-        let mut feeders: Vec<Vec<usize>> = Vec::new();
-        let mut specs: Vec<(Vec<usize>, Option<usize>)> = Vec::new();
-        let mut covered = vec![false; n];
-        let mut closures: Vec<Vec<usize>> = Vec::new();
-        for seed in tube_pattern_columns(net) {
-            let s = closure(&seed);
-            // An asymmetric rig couples tube patterns: their common closure is one unit.
-            if closures.contains(&s) {
-                continue;
-            }
-            closures.push(s.clone());
-            let mut is_seed = vec![false; n];
-            for &i in &seed {
-                is_seed[i] = true;
-            }
-            let (f, r): (Vec<usize>, Vec<usize>) = s
-                .iter()
-                .partition(|&&i| !closure(&[i]).iter().any(|&j| is_seed[j]));
-            for &i in &s {
-                covered[i] = true;
-            }
-            let fi = if f.is_empty() {
-                None
-            } else if let Some(k) = feeders.iter().position(|x| *x == f) {
-                Some(k)
-            } else {
-                feeders.push(f);
-                Some(feeders.len() - 1)
-            };
-            specs.push((r, fi));
-        }
-        for i in 0..n {
-            if !covered[i] {
-                let s = closure(&[i]);
-                for &j in &s {
-                    covered[j] = true;
-                }
-                specs.push((s, None));
-            }
-        }
-        let total: usize = feeders.iter().map(|s| s.len()).sum::<usize>()
-            + specs.iter().map(|s| s.0.len()).sum::<usize>();
-        if total > n + n / 2 {
-            return Err(format!(
-                "the units overlap too much ({total} states for {n}): not a symmetric rig"
-            ));
-        }
+        p.refresh_outputs();
+        Ok(p)
+    }
 
+    /// The units of a partition, each with its inputs and the outputs it owns (every
+    /// pattern output lies inside exactly one unit), isolated ones merged into one.
+    fn units(
+        at: &DMatrix<f64>,
+        b_pat: &DMatrix<f64>,
+        c_pat: &DMatrix<f64>,
+        feeders: Vec<Vec<usize>>,
+        specs: Vec<(Vec<usize>, Option<usize>)>,
+        dt: f64,
+    ) -> Result<(Vec<Unit>, Owners), String> {
+        let n = at.nrows();
         let bmax = b_pat.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let cmax = c_pat.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let mut owner = [(usize::MAX, 0usize); N_POUT];
@@ -736,21 +807,7 @@ impl FastPropagator {
             return Err(format!("pattern output {o} is not inside one unit"));
         }
         let units = merge_isolated_units(units, &mut owner);
-        let mut p = FastPropagator {
-            units,
-            basis: t,
-            e_tube,
-            e_pat: std::array::from_fn(|b| std::array::from_fn(|k| e_tube[k][b])),
-            e_sp,
-            u_phys: [0.0; N_PIN],
-            u_pat: [0.0; N_PIN],
-            y_pat: [0.0; N_POUT],
-            feed,
-            owner,
-            undoable: false,
-        };
-        p.refresh_outputs();
-        Ok(p)
+        Ok((units, owner))
     }
 
     fn unit(spec: UnitSpec, dt: f64) -> Result<Unit, String> {

@@ -96,7 +96,7 @@ pub fn write<M: CoSimModel>(
     std::fs::create_dir_all(out_dir)
         .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
     let out = out_dir.join(format!("{id}.fmu"));
-    let xml = version.model_description_xml::<M>();
+    let xml = rijke_fmi_export::package::model_description_xml::<M>(version);
     write_fmu(version, &out, id, &xml, &so, resources, documentation)
         .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
     Ok(out)

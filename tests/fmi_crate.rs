@@ -55,6 +55,40 @@ fn start(
     i
 }
 
+/// The recorded trace equals the in-process run of the scenario with `t_on` and `stop`, bit
+/// for bit.
+fn assert_equals_the_in_process_run(
+    t_on: [f64; 3],
+    stop: f64,
+    t_rec: &[f64],
+    p3: &[f64],
+    modal: &[Vec<f64>; 3],
+) {
+    let sc = Scenario {
+        t_on: t_on.map(Some),
+        stop,
+        ..Scenario::simulation()
+    };
+    let b = run_in_process(&sc, &design(&RigParams::hot()).unwrap()).unwrap();
+    assert_eq!(t_rec, b.t);
+    for k in 0..t_rec.len() {
+        assert_eq!(
+            p3[k].to_bits(),
+            b.p3[k].to_bits(),
+            "p_mic[3] at t = {}",
+            t_rec[k]
+        );
+        for (i, (a, b)) in modal.iter().zip(&b.modal).enumerate() {
+            assert_eq!(
+                a[k].to_bits(),
+                b[k].to_bits(),
+                "mode {i} at t = {}",
+                t_rec[k]
+            );
+        }
+    }
+}
+
 #[test]
 fn fmi_crate_run_of_the_fmus_equals_the_in_process_run() {
     let dir = rijke::package::target_dir().join("fmu-test-fmi");
@@ -102,29 +136,7 @@ fn fmi_crate_run_of_the_fmus_equals_the_in_process_run() {
     Common::terminate(&mut ctl).unwrap();
     drop((plant, ctl));
 
-    let sc = Scenario {
-        t_on: t_on.map(Some),
-        stop,
-        ..Scenario::simulation()
-    };
-    let b = run_in_process(&sc, &design(&RigParams::hot()).unwrap()).unwrap();
-    assert_eq!(t_rec, b.t);
-    for k in 0..n {
-        assert_eq!(
-            p3[k].to_bits(),
-            b.p3[k].to_bits(),
-            "p_mic[3] at t = {}",
-            t_rec[k]
-        );
-        for (i, (a, b)) in modal.iter().zip(&b.modal).enumerate() {
-            assert_eq!(
-                a[k].to_bits(),
-                b[k].to_bits(),
-                "mode {i} at t = {}",
-                t_rec[k]
-            );
-        }
-    }
+    assert_equals_the_in_process_run(t_on, stop, &t_rec, &p3, &modal);
 }
 
 /// The FMI 3.0 FMUs through the `fmi` crate's FMI 3 importer: arrays (`p_mic` Float64[12],
@@ -196,29 +208,7 @@ fn fmi_crate_fmi3_run_of_the_fmus_equals_the_in_process_run() {
     Common3::terminate(&mut ctl).unwrap();
     drop((plant, ctl));
 
-    let sc = Scenario {
-        t_on: t_on.map(Some),
-        stop,
-        ..Scenario::simulation()
-    };
-    let b = run_in_process(&sc, &design(&RigParams::hot()).unwrap()).unwrap();
-    assert_eq!(t_rec, b.t);
-    for k in 0..n {
-        assert_eq!(
-            p3[k].to_bits(),
-            b.p3[k].to_bits(),
-            "p_mic[3] at t = {}",
-            t_rec[k]
-        );
-        for (i, (a, b)) in modal.iter().zip(&b.modal).enumerate() {
-            assert_eq!(
-                a[k].to_bits(),
-                b[k].to_bits(),
-                "mode {i} at t = {}",
-                t_rec[k]
-            );
-        }
-    }
+    assert_equals_the_in_process_run(t_on, stop, &t_rec, &p3, &modal);
 }
 
 /// A copy of the FMI 3.0 FMU `fmu` whose description fmi-schema 0.8 (the `fmi` crate's

@@ -14,7 +14,7 @@ fn check<M: CoSimModel>(v: FmiVersion) {
         env!("CARGO_MANIFEST_DIR"),
         v.as_str()
     );
-    let xml = v.model_description_xml::<M>();
+    let xml = rijke_fmi_export::package::model_description_xml::<M>(v);
     if std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some() {
         std::fs::write(&path, &xml).unwrap();
     }

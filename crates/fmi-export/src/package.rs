@@ -9,36 +9,21 @@ use std::path::Path;
 use zip::write::SimpleFileOptions;
 use zip::CompressionMethod;
 
-/// The FMI version of an FMU.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum FmiVersion {
-    V2,
-    V3,
+pub use rijke_fmi_schema::FmiVersion;
+
+/// The folder of the x86-64 Linux binary: `linux64` (FMI 2.0), `x86_64-linux` (FMI 3.0).
+pub fn platform_dir(version: FmiVersion) -> &'static str {
+    match version {
+        FmiVersion::V2 => "linux64",
+        FmiVersion::V3 => "x86_64-linux",
+    }
 }
 
-impl FmiVersion {
-    /// `2.0` / `3.0`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            FmiVersion::V2 => "2.0",
-            FmiVersion::V3 => "3.0",
-        }
-    }
-
-    /// The folder of the x86-64 Linux binary: `linux64` (FMI 2.0), `x86_64-linux` (FMI 3.0).
-    pub fn platform_dir(self) -> &'static str {
-        match self {
-            FmiVersion::V2 => "linux64",
-            FmiVersion::V3 => "x86_64-linux",
-        }
-    }
-
-    /// The model description of `M` in this version.
-    pub fn model_description_xml<M: CoSimModel>(self) -> String {
-        match self {
-            FmiVersion::V2 => crate::fmi2::model_description_xml::<M>(),
-            FmiVersion::V3 => crate::fmi3::model_description_xml::<M>(),
-        }
+/// The model description of `M` in `version`.
+pub fn model_description_xml<M: CoSimModel>(version: FmiVersion) -> String {
+    match version {
+        FmiVersion::V2 => crate::fmi2::model_description_xml::<M>(),
+        FmiVersion::V3 => crate::fmi3::model_description_xml::<M>(),
     }
 }
 
@@ -81,7 +66,7 @@ pub fn write_fmu(
         z.write_all(data)
     };
     add(&mut z, "modelDescription.xml", xml.as_bytes())?;
-    let bin = format!("binaries/{}/", version.platform_dir());
+    let bin = format!("binaries/{}/", platform_dir(version));
     z.add_directory("binaries/", opts)
         .map_err(io::Error::other)?;
     z.add_directory(bin.as_str(), opts)

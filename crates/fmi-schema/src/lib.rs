@@ -16,6 +16,23 @@ pub use common::{
     UnitDefinitions, Variability, XsBool, XsDouble,
 };
 
+/// The FMI version of an FMU.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum FmiVersion {
+    V2,
+    V3,
+}
+
+impl FmiVersion {
+    /// `"2.0"` / `"3.0"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            FmiVersion::V2 => "2.0",
+            FmiVersion::V3 => "3.0",
+        }
+    }
+}
+
 /// An error reading a model description (malformed XML, a wrong type, a rule broken).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SchemaError(pub String);

@@ -10,22 +10,7 @@ use std::collections::HashMap;
 
 pub use rijke_fmi_schema::{Causality, Initial, Variability};
 
-/// The FMI version of an FMU.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum FmiVersion {
-    V2,
-    V3,
-}
-
-impl FmiVersion {
-    /// `"2.0"` / `"3.0"`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            FmiVersion::V2 => "2.0",
-            FmiVersion::V3 => "3.0",
-        }
-    }
-}
+pub use rijke_fmi_schema::FmiVersion;
 
 /// The parsed model description.
 #[derive(Debug, Clone, PartialEq)]

@@ -39,12 +39,12 @@ pub fn token_of(text: &str) -> String {
 mod tests {
     #[test]
     fn fnv1a_reference_values() {
-        // Published FNV-1a test vectors.
+        // FNV-1a test vectors (64: published; 128: the definition evaluated in Python).
         assert_eq!(super::checksum64(b""), 0xcbf2_9ce4_8422_2325);
         assert_eq!(super::checksum64(b"a"), 0xaf63_dc4c_8601_ec8c);
         assert_eq!(
             super::fnv1a128(b"a"),
-            0xd228_cb69_6f1a_8caf_78fe_ab08_25e7_0a26
+            0xd228_cb69_6f1a_8caf_7891_2b70_4e4a_8964
         );
     }
 }

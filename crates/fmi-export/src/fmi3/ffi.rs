@@ -543,188 +543,117 @@ absent_type!(
     "UInt64"
 );
 
-/// `fmi3GetFloat64` (value reference 0 is `time`).
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn get_float64<M: CoSimModel>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    n_vr: usize,
-    value: *mut fmi3Float64,
-    n_values: usize,
-) -> fmi3Status {
-    let put = |_: &mut Inst<M>, vals: Vec<Value>, out: &mut [f64]| {
-        for (v, o) in vals.into_iter().zip(out) {
-            if let Value::Real(x) = v {
-                *o = x;
+/// Getter and setter of a type with variables: values converted between the C type and
+/// the core's [`Value`] by `$to` (read) and `$from` (written).
+macro_rules! typed {
+    ($get:ident, $set:ident, $t:ty, $kind:ident, $tname:literal, $gname:literal, $sname:literal,
+     $to:expr, $from:expr) => {
+        #[doc = concat!("`", $gname, "`.")]
+        ///
+        /// # Safety
+        /// See the module documentation.
+        pub unsafe fn $get<M: CoSimModel>(
+            c: fmi3Instance,
+            vr: *const fmi3ValueReference,
+            n_vr: usize,
+            value: *mut $t,
+            n_values: usize,
+        ) -> fmi3Status {
+            let put = |_: &mut Inst<M>, vals: Vec<Value>, out: &mut [$t]| {
+                for (v, o) in vals.into_iter().zip(out) {
+                    if let Some(x) = $to(v) {
+                        *o = x;
+                    }
+                }
+            };
+            // SAFETY: caller's contract.
+            unsafe {
+                get_generic::<M, _>(
+                    c,
+                    $gname,
+                    Some(VarKind::$kind),
+                    $tname,
+                    vr,
+                    n_vr,
+                    value,
+                    n_values,
+                    put,
+                )
+            }
+        }
+
+        #[doc = concat!("`", $sname, "`.")]
+        ///
+        /// # Safety
+        /// See the module documentation.
+        pub unsafe fn $set<M: CoSimModel>(
+            c: fmi3Instance,
+            vr: *const fmi3ValueReference,
+            n_vr: usize,
+            value: *const $t,
+            n_values: usize,
+        ) -> fmi3Status {
+            // SAFETY: caller's contract.
+            unsafe {
+                set_generic::<M, _>(
+                    c,
+                    $sname,
+                    Some(VarKind::$kind),
+                    $tname,
+                    vr,
+                    n_vr,
+                    value,
+                    n_values,
+                    |v: $t| Ok($from(v)),
+                )
             }
         }
     };
-    // SAFETY: caller's contract.
-    unsafe {
-        get_generic::<M, _>(
-            c,
-            "fmi3GetFloat64",
-            Some(VarKind::Real),
-            "Float64",
-            vr,
-            n_vr,
-            value,
-            n_values,
-            put,
-        )
-    }
 }
 
-/// `fmi3SetFloat64`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn set_float64<M: CoSimModel>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    n_vr: usize,
-    value: *const fmi3Float64,
-    n_values: usize,
-) -> fmi3Status {
-    // SAFETY: caller's contract.
-    unsafe {
-        set_generic::<M, _>(
-            c,
-            "fmi3SetFloat64",
-            Some(VarKind::Real),
-            "Float64",
-            vr,
-            n_vr,
-            value,
-            n_values,
-            |v| Ok(Value::Real(v)),
-        )
-    }
-}
-
-/// `fmi3GetInt32`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn get_int32<M: CoSimModel>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    n_vr: usize,
-    value: *mut fmi3Int32,
-    n_values: usize,
-) -> fmi3Status {
-    let put = |_: &mut Inst<M>, vals: Vec<Value>, out: &mut [i32]| {
-        for (v, o) in vals.into_iter().zip(out) {
-            if let Value::Integer(x) = v {
-                *o = x;
-            }
-        }
-    };
-    // SAFETY: caller's contract.
-    unsafe {
-        get_generic::<M, _>(
-            c,
-            "fmi3GetInt32",
-            Some(VarKind::Integer),
-            "Int32",
-            vr,
-            n_vr,
-            value,
-            n_values,
-            put,
-        )
-    }
-}
-
-/// `fmi3SetInt32`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn set_int32<M: CoSimModel>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    n_vr: usize,
-    value: *const fmi3Int32,
-    n_values: usize,
-) -> fmi3Status {
-    // SAFETY: caller's contract.
-    unsafe {
-        set_generic::<M, _>(
-            c,
-            "fmi3SetInt32",
-            Some(VarKind::Integer),
-            "Int32",
-            vr,
-            n_vr,
-            value,
-            n_values,
-            |v| Ok(Value::Integer(v)),
-        )
-    }
-}
-
-/// `fmi3GetBoolean` (written as C `bool` bytes 0/1).
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn get_boolean<M: CoSimModel>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    n_vr: usize,
-    value: *mut u8,
-    n_values: usize,
-) -> fmi3Status {
-    let put = |_: &mut Inst<M>, vals: Vec<Value>, out: &mut [u8]| {
-        for (v, o) in vals.into_iter().zip(out) {
-            if let Value::Boolean(x) = v {
-                *o = x as u8;
-            }
-        }
-    };
-    // SAFETY: caller's contract.
-    unsafe {
-        get_generic::<M, _>(
-            c,
-            "fmi3GetBoolean",
-            Some(VarKind::Boolean),
-            "Boolean",
-            vr,
-            n_vr,
-            value,
-            n_values,
-            put,
-        )
-    }
-}
-
-/// `fmi3SetBoolean` (any non-zero byte is true).
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn set_boolean<M: CoSimModel>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    n_vr: usize,
-    value: *const u8,
-    n_values: usize,
-) -> fmi3Status {
-    // SAFETY: caller's contract.
-    unsafe {
-        set_generic::<M, _>(
-            c,
-            "fmi3SetBoolean",
-            Some(VarKind::Boolean),
-            "Boolean",
-            vr,
-            n_vr,
-            value,
-            n_values,
-            |v| Ok(Value::Boolean(v != 0)),
-        )
-    }
-}
+typed!(
+    get_float64,
+    set_float64,
+    fmi3Float64,
+    Real,
+    "Float64",
+    "fmi3GetFloat64",
+    "fmi3SetFloat64",
+    |v| match v {
+        Value::Real(x) => Some(x),
+        _ => None,
+    },
+    Value::Real
+);
+typed!(
+    get_int32,
+    set_int32,
+    fmi3Int32,
+    Integer,
+    "Int32",
+    "fmi3GetInt32",
+    "fmi3SetInt32",
+    |v| match v {
+        Value::Integer(x) => Some(x),
+        _ => None,
+    },
+    Value::Integer
+);
+// C bool as bytes: written 0/1, any non-zero byte read as true.
+typed!(
+    get_boolean,
+    set_boolean,
+    u8,
+    Boolean,
+    "Boolean",
+    "fmi3GetBoolean",
+    "fmi3SetBoolean",
+    |v| match v {
+        Value::Boolean(x) => Some(x as u8),
+        _ => None,
+    },
+    |v: u8| Value::Boolean(v != 0)
+);
 
 /// `fmi3GetString`: the returned pointers stay valid until the next fmi3GetString call on
 /// this instance (or Reset/FreeInstance).

@@ -77,18 +77,16 @@ pub struct Design {
     pub modes: Vec<ModeDesign>,
 }
 
-/// FNV-1a 64 over the little-endian bytes of the matrices (column-major).
+/// FNV-1a 64 (the `fnv` crate) over the little-endian bytes of the matrices (column-major).
 pub fn fnv1a64(mats: &[&DMatrix<f64>]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    use std::hash::Hasher;
+    let mut h = fnv::FnvHasher::default();
     for m in mats {
         for x in m.iter() {
-            for b in x.to_le_bytes() {
-                h ^= b as u64;
-                h = h.wrapping_mul(0x0000_0100_0000_01b3);
-            }
+            h.write(&x.to_le_bytes());
         }
     }
-    format!("{h:016x}")
+    format!("{:016x}", h.finish())
 }
 
 /// Hash of the complete model of `p` at the runtime speaker gain.

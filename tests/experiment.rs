@@ -95,10 +95,18 @@ fn simulation_reduces_the_spectral_peak_by_more_than_60_db() {
     let sc = Scenario::simulation();
     let s = summarise(&sc, fig13(), false);
     println!("{s}");
-    assert!((555.0..565.0).contains(&s.peak_frequency), "{s}");
-    assert!(s.reduction_db > 60.0, "{s}");
+    assert!(
+        (555.0..565.0).contains(&s.spectra.uncontrolled_peak_hz),
+        "{s}"
+    );
+    assert!(s.spectra.reduction_db > 60.0, "{s}");
     assert_eq!(s.decays.len(), 3);
-    assert!(s.decays.iter().all(|d| d.rate < -5.0), "{s}");
+    assert!(
+        s.decays
+            .iter()
+            .all(|d| d.decay_rate_per_s.is_some_and(|r| r < -5.0)),
+        "{s}"
+    );
 }
 
 #[test]
@@ -107,11 +115,15 @@ fn experiment_reduces_the_spectral_peak_by_more_than_60_db() {
     let tr = run_in_process(&sc, nominal()).unwrap();
     let s = summarise(&sc, &tr, true);
     println!("{s}");
-    assert!(s.limit_cycle_p3 > 100.0, "starts in the limit cycle: {s}");
     assert!(
-        s.limit_cycle_modal[0] > 300.0 && s.limit_cycle_modal[1] > 300.0,
+        s.uncontrolled_peak_p_mic3_pa > 100.0,
+        "starts in the limit cycle: {s}"
+    );
+    assert!(
+        s.uncontrolled_peak_modal_pa[0] > 300.0 && s.uncontrolled_peak_modal_pa[1] > 300.0,
         "spinning m=5: {s}"
     );
-    assert!(s.decays[0].rate < -5.0 && s.decays[1].rate < -5.0, "{s}");
-    assert!(s.reduction_db > 60.0, "{s}");
+    let rate = |k: usize| s.decays[k].decay_rate_per_s.unwrap_or(0.0);
+    assert!(rate(0) < -5.0 && rate(1) < -5.0, "{s}");
+    assert!(s.spectra.reduction_db > 60.0, "{s}");
 }

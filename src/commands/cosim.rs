@@ -49,6 +49,9 @@ pub struct CosimArgs {
     /// Variable to record, 'A.p_mic[3]' or a unique name (repeatable); default: all outputs.
     #[arg(long, value_name = "A.x")]
     pub record: Vec<String>,
+    /// Print the connections in use (explicit and by equal names) before the run.
+    #[arg(long)]
+    pub verbose: bool,
     /// Show progress even on short runs or when stderr is not a terminal.
     #[arg(long)]
     pub progress: bool,
@@ -140,8 +143,10 @@ pub fn run(args: &CosimArgs) -> Result<()> {
     }));
 
     let mut sim = Simulation::new(names.into_iter().zip(fmus).collect(), config)?;
-    for c in sim.connections() {
-        eprintln!("connect {c}");
+    if args.verbose {
+        for c in sim.connections() {
+            eprintln!("connect {c}");
+        }
     }
     let mut last_tenth = 0;
     let plain = args.progress && !terminal;

@@ -7,7 +7,7 @@ use crate::plot::{write_png, Panel, Series};
 use anyhow::{Context, Result};
 use clap::Args;
 use rijke_model::control::closed_loop::Summary;
-use rijke_model::control::report::{complete_loop, mode_responses};
+use rijke_model::control::report::{complete_loop, mode_poles, mode_responses};
 use rijke_model::lti::freq::{bode, linspace};
 use std::path::PathBuf;
 
@@ -23,20 +23,31 @@ pub struct DesignArgs {
     pub plot: Option<PathBuf>,
 }
 
-fn loop_text(s: &Summary) -> String {
-    let l: Vec<String> = s
-        .least_damped
-        .iter()
-        .take(4)
-        .map(|z| format!("{:.2}{:+.1}i", z.re, z.im))
-        .collect();
+/// `a+bi` of a pole in 1/s with its frequency in Hz.
+fn pole_text(z: &num_complex::Complex64) -> String {
     format!(
-        "{} eigenvalues, {} structural zeros, max growth {:.3} 1/s; least damped {}",
-        s.n,
-        s.structural_zeros,
-        s.max_growth_rate,
-        l.join(", ")
+        "{:+.2}{:+.0}i ({:.1} Hz)",
+        z.re,
+        z.im,
+        z.im / (2.0 * std::f64::consts::PI)
     )
+}
+
+fn row(name: &str, cells: impl IntoIterator<Item = String>) -> String {
+    let mut line = format!("  {name:<28}");
+    for c in cells {
+        line.push_str(&format!("{c:>26}"));
+    }
+    line
+}
+
+fn loop_rows(name: &str, s: &Summary) {
+    println!(
+        "  {name}: {} eigenvalues, {} structural zeros excluded, largest growth rate {:.3} 1/s",
+        s.n, s.structural_zeros, s.max_growth_rate
+    );
+    let least: Vec<String> = s.least_damped.iter().take(4).map(pole_text).collect();
+    println!("    least damped: {}", least.join(", "));
 }
 
 pub fn run(args: &DesignArgs) -> Result<()> {
@@ -45,34 +56,138 @@ pub fn run(args: &DesignArgs) -> Result<()> {
     std::fs::write(&args.out, serde_json::to_string_pretty(&d)?)
         .with_context(|| format!("cannot write --out {}", args.out.display()))?;
     println!(
-        "design written to {} (method {:?}, {} Hz, plant hash {})",
+        "{}: {} sampled controllers ({:?}, {} Hz), plant hash {}\n",
         args.out.display(),
+        d.modes.len(),
         d.method,
         d.sample_rate_hz,
         d.plant_hash
     );
+    let cols = |f: &dyn Fn(&rijke_model::control::ModeDesign) -> String| -> Vec<String> {
+        d.modes.iter().map(f).collect()
+    };
+    println!("{}", row("", cols(&|m| m.label.clone())));
+    println!("orders (states)");
+    println!(
+        "{}",
+        row(
+            "projection (Eq. 17)",
+            cols(&|m| m.orders.projection.to_string())
+        )
+    );
+    println!(
+        "{}",
+        row(
+            "symmetry block",
+            cols(&|m| m.orders.symmetry_block.to_string())
+        )
+    );
+    println!(
+        "{}",
+        row("minimal", cols(&|m| m.orders.minimal.to_string()))
+    );
+    println!(
+        "{}",
+        row(
+            "staircase minreal (check)",
+            cols(&|m| m.orders.staircase_minreal.to_string())
+        )
+    );
+    println!(
+        "{}",
+        row(
+            "reduced (balanced)",
+            cols(&|m| m.orders.reduced.to_string())
+        )
+    );
+    println!(
+        "{}",
+        row("unstable", cols(&|m| m.orders.n_unstable.to_string()))
+    );
+    println!("relative residuals");
+    let e = |x: f64| format!("{x:.1e}");
+    println!(
+        "{}",
+        row(
+            "Lyapunov, controllability",
+            cols(&|m| e(m.continuous.residuals.lyap.0))
+        )
+    );
+    println!(
+        "{}",
+        row(
+            "Lyapunov, observability",
+            cols(&|m| e(m.continuous.residuals.lyap.1))
+        )
+    );
+    println!(
+        "{}",
+        row("LQR Riccati", cols(&|m| e(m.continuous.residuals.care_lqr)))
+    );
+    println!(
+        "{}",
+        row(
+            "Kalman Riccati",
+            cols(&|m| e(m.continuous.residuals.care_kalman))
+        )
+    );
+    println!("poles (1/s, upper half plane)");
+    let poles: Vec<_> = d
+        .modes
+        .iter()
+        .map(mode_poles)
+        .collect::<Result<_, _>>()
+        .map_err(anyhow::Error::msg)?;
+    let pick = |v: &[num_complex::Complex64], k: usize| v.get(k).map(pole_text).unwrap_or_default();
+    println!(
+        "{}",
+        row(
+            "unstable (reduced plant)",
+            poles.iter().map(|p| pick(&p.unstable, 0))
+        )
+    );
+    println!(
+        "{}",
+        row(
+            "regulator A-BK, least damped",
+            poles.iter().map(|p| pick(&p.regulator, 0))
+        )
+    );
+    println!(
+        "{}",
+        row(
+            "estimator A-LC, least damped",
+            poles.iter().map(|p| pick(&p.estimator, 0))
+        )
+    );
+    println!(
+        "{}",
+        row(
+            "estimator A-LC, fastest |s|",
+            poles.iter().map(|p| {
+                let m = p.estimator.iter().map(|z| z.norm()).fold(0.0, f64::max);
+                format!("{m:.0} rad/s")
+            })
+        )
+    );
+    println!("Hankel singular values of the stable part (first 8)");
     for m in &d.modes {
-        let o = &m.orders;
-        println!(
-            "{}: projection {} -> symmetry block {} -> minimal {} (staircase minreal {}) -> reduced {} ({} unstable)",
-            m.label, o.projection, o.symmetry_block, o.minimal, o.staircase_minreal, o.reduced, o.n_unstable
-        );
-        let hsv: Vec<String> = m
+        let h: Vec<String> = m
             .continuous
             .hankel_sv
             .iter()
-            .take(15)
+            .take(8)
             .map(|x| format!("{x:.4}"))
             .collect();
-        println!("  Hankel SVs (stable part): {}", hsv.join(" "));
-        println!("  residuals {:?}", m.continuous.residuals);
+        println!("  {:<28}{}", m.label, h.join("  "));
     }
     let check = complete_loop(&p, &d).map_err(anyhow::Error::msg)?;
-    println!(
-        "complete loop, continuous: {}",
-        loop_text(&check.continuous)
+    println!("complete loop (the 976-state plant with all three controllers)");
+    loop_rows("continuous", &check.continuous);
+    loop_rows(
+        &format!("sampled at {} Hz", d.sample_rate_hz),
+        &check.sampled,
     );
-    println!("complete loop, sampled:    {}", loop_text(&check.sampled));
     if let Some(dir) = &args.plot {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("cannot create --plot {}", dir.display()))?;

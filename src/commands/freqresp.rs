@@ -33,6 +33,16 @@ pub struct FreqrespArgs {
     pub plot: Option<PathBuf>,
 }
 
+/// The unit of a signal of the network: speaker voltages (V), microphone pressures (Pa),
+/// velocities (m/s: noise and dead-zone inputs, grid inputs u_us).
+fn unit_of(signal: &str) -> &'static str {
+    match signal.split('[').next().unwrap_or("") {
+        "v_act" => "V",
+        "p_mic" => "Pa",
+        _ => "(m/s)",
+    }
+}
+
 pub fn run(args: &FreqrespArgs) -> Result<()> {
     let (input, output, json, plot) = (&args.input, &args.output, args.json, &args.plot);
     let fmin = non_negative("--fmin", &args.fmin)?;
@@ -50,25 +60,37 @@ pub fn run(args: &FreqrespArgs) -> Result<()> {
     let f = linspace(fmin, fmax, n);
     let h = frequency_response(&net, input, output, &f).map_err(anyhow::Error::msg)?;
     let (mag, phase) = bode(&h);
+    let unit = format!("{}/{}", unit_of(output), unit_of(input));
     if json {
         println!(
             "{}",
-            serde_json::json!({"freq_hz": f, "mag_db": mag, "phase_deg": phase})
+            serde_json::json!({"freq_hz": f, "mag_db": mag, "mag_reference": format!("1 {unit}"),
+                "phase_deg": phase})
         );
     } else {
-        println!("{:>10} {:>12} {:>12}", "f (Hz)", "|H| (dB)", "phase (deg)");
+        let mag_head = format!("|H| (dB re 1 {unit})");
+        println!("{:>10} {mag_head:>22} {:>12}", "f (Hz)", "phase (deg)");
         let stride = (n / 40).max(1);
         for k in (0..n).step_by(stride) {
-            println!("{:>10.2} {:>12.3} {:>12.2}", f[k], mag[k], phase[k]);
+            println!("{:>10.2} {:>22.3} {:>12.2}", f[k], mag[k], phase[k]);
         }
     }
     if let Some(path) = plot {
-        let title = format!("{output} / {input}");
-        let m = Panel::new(&title, "frequency (Hz)", "magnitude (dB)").with(Series::line(
+        let m = Panel::new(
+            &format!("{output} / {input}: magnitude"),
+            "frequency (Hz)",
+            &format!("magnitude (dB re 1 {unit})"),
+        )
+        .with(Series::line(
             "",
             f.iter().copied().zip(mag.iter().copied()).collect(),
         ));
-        let ph = Panel::new("", "frequency (Hz)", "phase (deg)").with(Series::line(
+        let ph = Panel::new(
+            &format!("{output} / {input}: phase"),
+            "frequency (Hz)",
+            "phase (deg)",
+        )
+        .with(Series::line(
             "",
             f.iter().copied().zip(phase.iter().copied()).collect(),
         ));

@@ -149,13 +149,13 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         pb.finish_and_clear();
         let wall = t0.elapsed().as_secs_f64();
         let base = args.out_dir.join(sc.name);
+        let s = summarise(&sc, &tr, whole);
         write_csv(&base.with_extension("csv"), &tr).map_err(anyhow::Error::msg)?;
-        write_time_figure(&base.with_extension("png"), &sc, &tr).map_err(anyhow::Error::msg)?;
+        write_time_figure(&base.with_extension("png"), &sc, &tr, &s).map_err(anyhow::Error::msg)?;
         if whole {
-            write_spectrum_figure(&args.out_dir.join("fig15.png"), &sc, &tr)
+            write_spectrum_figure(&args.out_dir.join("fig15.png"), "fig15", &tr, &s)
                 .map_err(anyhow::Error::msg)?;
         }
-        let s = summarise(&sc, &tr, whole);
         println!("{s}");
         println!(
             "  {:.1} s simulated ({} steps) in {wall:.1} s of wall time: {:.2}x real time",

@@ -94,38 +94,123 @@ pub fn envelope(t: &[f64], x: &[f64], len: usize) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// Decay after a switch-on at `t_on`: the time until the envelope first falls below `1/e` of
-/// its value at `t_on`, and the decay rate fitted (least squares on ln envelope) from `t_on`
-/// until the envelope reaches `floor_fraction` of its initial value or `t_end`.
-pub fn decay(
-    tr: &Trace,
-    i: usize,
-    t_on: f64,
-    t_end: f64,
-    floor_fraction: f64,
-) -> Option<(f64, f64)> {
-    let len = ((0.01 / tr.dt()).round() as usize).max(1);
-    let w = tr.window(t_on, t_end);
-    let env = envelope(&tr.t[w.clone()], &tr.modal[i][w], len);
-    let a0 = env.first()?.1;
-    if a0 <= 0.0 {
-        return None;
+/// Power spectral density by Welch's method: Hann-windowed segments of `seg` samples with
+/// 50 % overlap, one-sided, in units of x^2/Hz (so that its integral is the mean square).
+/// The same `seg` for two signals gives the same resolution and normalisation, so their
+/// noise floors and peaks compare directly. Returns (frequencies in Hz, density).
+pub fn welch_psd(x: &[f64], dt: f64, seg: usize) -> (Vec<f64>, Vec<f64>) {
+    let seg = seg.min(x.len());
+    if seg < 4 {
+        return (vec![], vec![]);
     }
-    let t_e = env.iter().find(|(_, a)| *a < a0 / std::f64::consts::E)?.0 - t_on;
+    let w: Vec<f64> = (0..seg)
+        .map(|k| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / seg as f64).cos())
+        .collect();
+    let w2: f64 = w.iter().map(|v| v * v).sum();
+    let fft = FftPlanner::new().plan_fft_forward(seg);
+    let half = seg / 2 + 1;
+    let mut acc = vec![0.0; half];
+    let mut count = 0usize;
+    let hop = seg / 2;
+    let mut start = 0;
+    while start + seg <= x.len() {
+        let mut buf: Vec<Complex<f64>> = x[start..start + seg]
+            .iter()
+            .zip(&w)
+            .map(|(v, w)| Complex::new(v * w, 0.0))
+            .collect();
+        fft.process(&mut buf);
+        for (a, z) in acc.iter_mut().zip(&buf[..half]) {
+            *a += z.norm_sqr();
+        }
+        count += 1;
+        start += hop;
+    }
+    let scale = dt / (w2 * count as f64);
+    let psd = acc
+        .iter()
+        .enumerate()
+        .map(|(k, a)| {
+            let one_sided = if k == 0 || (seg.is_multiple_of(2) && k == half - 1) {
+                1.0
+            } else {
+                2.0
+            };
+            a * scale * one_sided
+        })
+        .collect();
+    let f = (0..half).map(|k| k as f64 / (seg as f64 * dt)).collect();
+    (f, psd)
+}
+
+/// Peak of a spectrum within `[fmin, fmax]`: (frequency, value).
+pub fn band_peak(f: &[f64], v: &[f64], fmin: f64, fmax: f64) -> (f64, f64) {
+    f.iter()
+        .zip(v)
+        .filter(|(f, _)| **f >= fmin && **f <= fmax)
+        .fold(
+            (0.0, 0.0),
+            |best, (f, a)| if *a > best.1 { (*f, *a) } else { best },
+        )
+}
+
+/// Amplitude of an oscillation over a window: `sqrt(2)` times its RMS (exact for a
+/// sinusoid, insensitive to where the peaks fall).
+pub fn amplitude(x: &[f64], w: std::ops::Range<usize>) -> f64 {
+    std::f64::consts::SQRT_2 * rms(x, w)
+}
+
+/// A fitted exponential decay of one mode after its switch-on.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DecayFit {
+    /// Envelope (peak over 10 ms) at the switch-on (Pa).
+    pub amplitude_on: f64,
+    /// Fitted rate (1/s): least squares on ln envelope over `window`.
+    pub rate: f64,
+    /// The fitted span: from the switch-on until the envelope reaches `stop_level`.
+    pub window: (f64, f64),
+    /// Coefficient of determination of the fit.
+    pub r2: f64,
+}
+
+/// The envelope of mode `i` (peak over windows of 10 ms) from `a` to `b`: (centre time, Pa).
+pub fn modal_envelope(tr: &Trace, i: usize, a: f64, b: f64) -> Vec<(f64, f64)> {
+    let len = ((0.01 / tr.dt()).round() as usize).max(1);
+    let w = tr.window(a, b);
+    envelope(&tr.t[w.clone()], &tr.modal[i][w], len)
+}
+
+/// Fits the decay of mode `i` switched on at `t_on`, from the switch-on until its envelope
+/// falls to `stop_level` (Pa) or `t_end`. `None` when fewer than three envelope points lie
+/// above `stop_level` (nothing to fit).
+pub fn decay_fit(tr: &Trace, i: usize, t_on: f64, t_end: f64, stop_level: f64) -> Option<DecayFit> {
+    let env = modal_envelope(tr, i, t_on, t_end);
+    let a0 = env.first()?.1;
     let pts: Vec<(f64, f64)> = env
         .iter()
-        .take_while(|(_, a)| *a > floor_fraction * a0)
+        .take_while(|(_, a)| *a > stop_level)
         .map(|(t, a)| (*t, a.ln()))
         .collect();
     if pts.len() < 3 {
-        return Some((t_e, f64::NAN));
+        return None;
     }
     let n = pts.len() as f64;
     let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
     let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
-    let num: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let den: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
-    Some((t_e, num / den))
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let syy: f64 = pts.iter().map(|p| (p.1 - my).powi(2)).sum();
+    let rate = sxy / sxx;
+    Some(DecayFit {
+        amplitude_on: a0,
+        rate,
+        window: (t_on, pts.last().map_or(t_on, |p| p.0)),
+        r2: if syy > 0.0 {
+            sxy * sxy / (sxx * syy)
+        } else {
+            1.0
+        },
+    })
 }
 
 /// Phase lag (degrees, in (-180, 180]) of `y` behind `x` at their common dominant frequency,

@@ -99,3 +99,29 @@ pub fn mode_responses(
     }
     Ok(out)
 }
+
+/// Poles of one mode's continuous design (1/s): the reduced plant's unstable ones, the
+/// regulator's `A - B K` and the estimator's `A - L C`, least damped first.
+#[derive(Debug, Clone)]
+pub struct ModePoles {
+    pub unstable: Vec<Complex64>,
+    pub regulator: Vec<Complex64>,
+    pub estimator: Vec<Complex64>,
+}
+
+/// The poles of `m`'s design (upper half plane only).
+pub fn mode_poles(m: &super::design::ModeDesign) -> Result<ModePoles, String> {
+    let c = &m.continuous;
+    let r = &c.reduced;
+    let sorted = |mut v: Vec<Complex64>| {
+        v.retain(|z| z.im >= 0.0);
+        v.sort_by(|a, b| b.re.total_cmp(&a.re));
+        v
+    };
+    let plant = eigenvalues(&r.a)?;
+    Ok(ModePoles {
+        unstable: sorted(plant.into_iter().filter(|z| z.re > 0.0).collect()),
+        regulator: sorted(eigenvalues(&(&r.a - &r.b * &c.k))?),
+        estimator: sorted(eigenvalues(&(&r.a - &c.l * &r.c))?),
+    })
+}

@@ -12,16 +12,20 @@ fn field(s: &str) -> String {
 }
 
 /// Streaming CSV writer: header `time,<names...>`, then one row per communication point.
-/// Numbers are written in Rust's shortest round-trip form (reading them back is exact).
+/// Numbers are written in their shortest round-trip form by `ryu` (reading them back gives
+/// the same bits), several times faster than `format!` so that writing never dominates a
+/// run that records every output.
 pub struct CsvWriter<W: Write> {
     w: io::BufWriter<W>,
     columns: usize,
+    num: ryu::Buffer,
+    line: Vec<u8>,
 }
 
 impl<W: Write> CsvWriter<W> {
     /// Write the header.
     pub fn new(w: W, names: &[String]) -> io::Result<CsvWriter<W>> {
-        let mut w = io::BufWriter::new(w);
+        let mut w = io::BufWriter::with_capacity(1 << 20, w);
         w.write_all(b"time")?;
         for n in names {
             write!(w, ",{}", field(n))?;
@@ -30,6 +34,8 @@ impl<W: Write> CsvWriter<W> {
         Ok(CsvWriter {
             w,
             columns: names.len(),
+            num: ryu::Buffer::new(),
+            line: Vec::with_capacity(32 * (names.len() + 1)),
         })
     }
 
@@ -41,17 +47,37 @@ impl<W: Write> CsvWriter<W> {
                 format!("{} values for {} columns", values.len(), self.columns),
             ));
         }
-        write!(self.w, "{time}")?;
-        for v in values {
-            write!(self.w, ",{v}")?;
+        self.line.clear();
+        push_number(&mut self.line, &mut self.num, time);
+        for &v in values {
+            self.line.push(b',');
+            push_number(&mut self.line, &mut self.num, v);
         }
-        self.w.write_all(b"\n")
+        self.line.push(b'\n');
+        self.w.write_all(&self.line)
     }
 
     /// Flush.
     pub fn finish(mut self) -> io::Result<()> {
         self.w.flush()
     }
+}
+
+/// `x` in its shortest round-trip form; integral values without a fraction (`0`, `-3`), as
+/// before; non-finite values as `NaN`, `inf`, `-inf`.
+fn push_number(line: &mut Vec<u8>, buf: &mut ryu::Buffer, x: f64) {
+    if !x.is_finite() {
+        line.extend_from_slice(if x.is_nan() {
+            b"NaN"
+        } else if x > 0.0 {
+            b"inf"
+        } else {
+            b"-inf"
+        });
+        return;
+    }
+    let s = buf.format_finite(x);
+    line.extend_from_slice(s.strip_suffix(".0").unwrap_or(s).as_bytes());
 }
 
 /// Results kept in memory.
@@ -109,6 +135,25 @@ mod tests {
             s,
             "time,A.y,\"odd,name\"\n0,1,2.5\n0.1,0.30000000000000004,-3\n"
         );
+        // Every value reads back to the same bits.
+        let mut csv = CsvWriter::new(Vec::new(), &["x".to_string()]).unwrap();
+        let xs = [
+            1e-300,
+            -2.5e-17,
+            123456789.125,
+            f64::MAX,
+            5e-324,
+            1.0 / 3.0,
+            -0.0,
+        ];
+        for &x in &xs {
+            csv.write_row(0.1, &[x]).unwrap();
+        }
+        let out = String::from_utf8(csv.w.into_inner().unwrap()).unwrap();
+        for (line, x) in out.lines().skip(1).zip(xs) {
+            let v: f64 = line.split(',').nth(1).unwrap().parse().unwrap();
+            assert_eq!(v.to_bits(), x.to_bits(), "{line}");
+        }
         assert_eq!(r.column("A.y").unwrap(), [1.0, 0.1 + 0.2]);
     }
 }

@@ -55,7 +55,8 @@ unsafe fn run<M: CoSimModel>(
 }
 
 /// A function this face does not support: the state check of `op` (if any), then
-/// fmi3Error with a log saying why (and Terminated, as after every error).
+/// fmi3Error with a log naming the state and saying why (and Terminated, as after every
+/// error).
 ///
 /// # Safety
 /// See the module documentation.
@@ -66,7 +67,20 @@ pub unsafe fn unsupported<M: CoSimModel>(
     why: &str,
 ) -> fmi3Status {
     // SAFETY: caller's contract.
-    status(unsafe { cabi::unsupported::<M, Fmi3>(c, func, op.map(Fmi3::allowed), why) })
+    unsafe {
+        run::<M>(c, func, |inst| {
+            if let Some(op) = op {
+                if let Err(s) = inst.check_state(func, op) {
+                    return s;
+                }
+            }
+            let msg = format!(
+                "{func}: not supported in state {} ({why})",
+                Fmi3::state_name(inst.state)
+            );
+            inst.reject(&msg)
+        })
+    }
 }
 
 pub fn get_version() -> *const c_char {

@@ -44,7 +44,7 @@ mod tests {
         assert_eq!(super::checksum64(b"a"), 0xaf63_dc4c_8601_ec8c);
         assert_eq!(
             super::fnv1a128(b"a"),
-            0xd228_cb69_6f1a_8caf_78fe_ab08_25e7_0a26
+            0xd228_cb69_6f1a_8caf_7891_2b70_4e4a_8964
         );
     }
 }

@@ -7,7 +7,7 @@
 
 use crate::build::library;
 pub use crate::log::{Entry, Recorder};
-use rijke_fmi_sys::fmi2::*;
+pub use rijke_fmi_sys::fmi2::*;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::Path;
 use std::ptr;

@@ -2,11 +2,7 @@
 //! resident memory. One test per binary so that no other test allocates meanwhile.
 #![cfg(all(target_os = "linux", target_arch = "x86_64"))]
 
-#[path = "../../abi_common/mod.rs"]
-mod common;
-
-use common::*;
-use rijke_fmi_export::fmi2::types::*;
+use rijke_fmi_test_support::fmi2::*;
 use rijke_fmu_models::plant::AnnularRijke;
 use std::ptr;
 
@@ -16,7 +12,7 @@ fn grow_kib(before: usize) -> i64 {
 
 #[test]
 fn no_growth_of_resident_memory() {
-    let api = api_of(&own_so("AnnularRijke"));
+    let api = api_of(&own_so(env!("CARGO_PKG_NAME"), "AnnularRijke"));
     let guid = rijke_fmi_export::fmi2::guid::<AnnularRijke>();
     let cycle = || {
         let f = Fmu::new(api, &guid, None);

@@ -6,13 +6,9 @@
 //! outcomes are printed with `-- --nocapture`.
 #![cfg(all(target_os = "linux", target_arch = "x86_64"))]
 
-#[path = "../../abi_common/mod.rs"]
-mod common;
-
-use common::*;
-use rijke_fmi_export::fmi2::types::*;
 use rijke_fmi_export::Layout;
 use rijke_fmi_export::Variables;
+use rijke_fmi_test_support::fmi2::*;
 use rijke_fmu_models::plant::{AnnularRijke, PlantVars};
 use std::ffi::{c_int, CString};
 use std::ptr;
@@ -34,7 +30,7 @@ fn guid() -> String {
 }
 
 fn api() -> Api {
-    api_of(&own_so("AnnularRijke"))
+    api_of(&own_so(env!("CARGO_PKG_NAME"), "AnnularRijke"))
 }
 
 fn fmu() -> Fmu {
@@ -345,12 +341,12 @@ fn call_valid(f: &Fmu, func: &str, t: f64, saved: &mut fmi2FMUstate) -> c_int {
     // SAFETY: valid arguments for each function; `c` is live.
     unsafe {
         match func {
-            "fmi2GetTypesPlatform" => (!(a.types_platform)().is_null()) as c_int - 1,
-            "fmi2GetVersion" => (!(a.version)().is_null()) as c_int - 1,
+            "fmi2GetTypesPlatform" => (!(a.get_types_platform)().is_null()) as c_int - 1,
+            "fmi2GetVersion" => (!(a.get_version)().is_null()) as c_int - 1,
             "fmi2SetDebugLogging" => (a.set_debug_logging)(c, fmi2True, 0, ptr::null()),
             "fmi2SetupExperiment" => (a.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0),
-            "fmi2EnterInitializationMode" => (a.enter_init)(c),
-            "fmi2ExitInitializationMode" => (a.exit_init)(c),
+            "fmi2EnterInitializationMode" => (a.enter_initialization_mode)(c),
+            "fmi2ExitInitializationMode" => (a.exit_initialization_mode)(c),
             "fmi2Terminate" => (a.terminate)(c),
             "fmi2Reset" => (a.reset)(c),
             "fmi2GetReal" => (a.get_real)(c, r.as_ptr(), 1, x.as_mut_ptr()),
@@ -373,16 +369,16 @@ fn call_valid(f: &Fmu, func: &str, t: f64, saved: &mut fmi2FMUstate) -> c_int {
             "fmi2FreeFMUstate" => (a.free_fmu_state)(c, saved),
             "fmi2SerializedFMUstateSize" => {
                 let mut n = 0;
-                (a.serialized_size)(c, *saved, &mut n)
+                (a.serialized_fmu_state_size)(c, *saved, &mut n)
             }
             "fmi2SerializeFMUstate" => {
                 let mut buf = vec![0u8; 1 << 20];
-                (a.serialize)(c, *saved, buf.as_mut_ptr().cast(), buf.len())
+                (a.serialize_fmu_state)(c, *saved, buf.as_mut_ptr().cast(), buf.len())
             }
             "fmi2DeSerializeFMUstate" => {
                 let blob = deser_blob();
                 let mut st: fmi2FMUstate = ptr::null_mut();
-                let r = (a.deserialize)(c, blob.as_ptr().cast(), blob.len(), &mut st);
+                let r = (a.deserialize_fmu_state)(c, blob.as_ptr().cast(), blob.len(), &mut st);
                 if r == OK {
                     (a.free_fmu_state)(c, &mut st);
                 }
@@ -619,8 +615,8 @@ fn null_pointers_and_bad_references() {
                 "SetupExperiment",
                 (a.setup_experiment)(n, 0, 0.0, 0.0, 0, 0.0),
             ),
-            ("EnterInitializationMode", (a.enter_init)(n)),
-            ("ExitInitializationMode", (a.exit_init)(n)),
+            ("EnterInitializationMode", (a.enter_initialization_mode)(n)),
+            ("ExitInitializationMode", (a.exit_initialization_mode)(n)),
             ("Terminate", (a.terminate)(n)),
             ("Reset", (a.reset)(n)),
             ("GetReal", (a.get_real)(n, r1.as_ptr(), 1, x.as_mut_ptr())),
@@ -645,15 +641,15 @@ fn null_pointers_and_bad_references() {
             ("FreeFMUstate", (a.free_fmu_state)(n, &mut ptr::null_mut())),
             (
                 "SerializedFMUstateSize",
-                (a.serialized_size)(n, ptr::null_mut(), &mut 0),
+                (a.serialized_fmu_state_size)(n, ptr::null_mut(), &mut 0),
             ),
             (
                 "SerializeFMUstate",
-                (a.serialize)(n, ptr::null_mut(), ptr::null_mut(), 0),
+                (a.serialize_fmu_state)(n, ptr::null_mut(), ptr::null_mut(), 0),
             ),
             (
                 "DeSerializeFMUstate",
-                (a.deserialize)(n, ptr::null(), 0, &mut ptr::null_mut()),
+                (a.deserialize_fmu_state)(n, ptr::null(), 0, &mut ptr::null_mut()),
             ),
             (
                 "GetDirectionalDerivative",
@@ -673,7 +669,7 @@ fn null_pointers_and_bad_references() {
             ),
             (
                 "GetRealOutputDerivatives",
-                (a.get_real_output_derivatives)(n, ptr::null(), 0, ptr::null(), ptr::null()),
+                (a.get_real_output_derivatives)(n, ptr::null(), 0, ptr::null(), ptr::null_mut()),
             ),
             ("DoStep", (a.do_step)(n, 0.0, H, 0)),
             ("CancelStep", (a.cancel_step)(n)),
@@ -905,19 +901,19 @@ fn null_pointers_and_bad_references() {
             ),
             (
                 "SerializedFMUstateSize NULL state",
-                (a.serialized_size)(c, ptr::null_mut(), &mut 0),
+                (a.serialized_fmu_state_size)(c, ptr::null_mut(), &mut 0),
                 ERROR,
                 vec!["fmi2SerializedFMUstateSize", "NULL"],
             ),
             (
                 "DeSerializeFMUstate data=NULL size=8",
-                (a.deserialize)(c, ptr::null(), 8, &mut ptr::null_mut()),
+                (a.deserialize_fmu_state)(c, ptr::null(), 8, &mut ptr::null_mut()),
                 ERROR,
                 vec!["fmi2DeSerializeFMUstate", "NULL"],
             ),
             (
                 "DeSerializeFMUstate state=NULL",
-                (a.deserialize)(c, [0i8; 4].as_ptr(), 4, ptr::null_mut()),
+                (a.deserialize_fmu_state)(c, [0i8; 4].as_ptr(), 4, ptr::null_mut()),
                 ERROR,
                 vec!["fmi2DeSerializeFMUstate"],
             ),
@@ -1021,7 +1017,7 @@ fn null_pointers_and_bad_references() {
             ),
             (
                 "GetRealOutputDerivatives",
-                (a.get_real_output_derivatives)(c, ptr::null(), 0, ptr::null(), ptr::null()),
+                (a.get_real_output_derivatives)(c, ptr::null(), 0, ptr::null(), ptr::null_mut()),
                 ERROR,
                 vec!["not supported"],
             ),
@@ -1521,9 +1517,9 @@ fn fuzz(n: usize, seed: u64) -> String {
                     rng.below(2) as c_int,
                     rng.real().abs(),
                 ),
-                8 => (a.enter_init)(c),
+                8 => (a.enter_initialization_mode)(c),
                 9 => {
-                    let s = (a.exit_init)(c);
+                    let s = (a.exit_initialization_mode)(c);
                     if s == OK {
                         inits += 1;
                         t = 0.0;
@@ -1580,11 +1576,11 @@ fn fuzz(n: usize, seed: u64) -> String {
                 18 => {
                     let st = pick_state(&mut rng, &states, &freed);
                     let mut size = 0usize;
-                    let s = (a.serialized_size)(c, st, &mut size);
+                    let s = (a.serialized_fmu_state_size)(c, st, &mut size);
                     if s == OK {
                         let mut buf = vec![0u8; size + rng.below(3) as usize];
                         let cut = if rng.chance(0.2) { size / 2 } else { buf.len() };
-                        let s2 = (a.serialize)(c, st, buf.as_mut_ptr().cast(), cut);
+                        let s2 = (a.serialize_fmu_state)(c, st, buf.as_mut_ptr().cast(), cut);
                         if s2 == OK {
                             buf.truncate(size);
                             blobs.push(buf);
@@ -1616,7 +1612,7 @@ fn fuzz(n: usize, seed: u64) -> String {
                         ptr::null_mut()
                     };
                     let was = st;
-                    let s = (a.deserialize)(c, b.as_ptr().cast(), b.len(), &mut st);
+                    let s = (a.deserialize_fmu_state)(c, b.as_ptr().cast(), b.len(), &mut st);
                     if s == OK && was.is_null() {
                         states.push(st);
                     }

@@ -4,13 +4,9 @@
 //! `cargo test --release -p modal-lqg-fmu -- --nocapture` prints the tables of outcomes.
 #![cfg(all(target_os = "linux", target_arch = "x86_64"))]
 
-#[path = "../../abi_common/mod.rs"]
-mod common;
-
-use common::*;
-use rijke_fmi_export::fmi2::types::*;
 use rijke_fmi_export::Layout;
 use rijke_fmi_export::Variables;
+use rijke_fmi_test_support::fmi2::*;
 use rijke_fmu_models::controller::{ControllerVars, ModalLqg};
 use std::ffi::c_int;
 use std::path::{Path, PathBuf};
@@ -33,7 +29,7 @@ fn guid() -> String {
 }
 
 fn api() -> Api {
-    api_of(&own_so("ModalLQG"))
+    api_of(&own_so(env!("CARGO_PKG_NAME"), "ModalLQG"))
 }
 
 fn tmp(name: &str) -> PathBuf {
@@ -302,7 +298,7 @@ fn misuse_and_recovery() {
                 ),
                 (
                     "fmi2EnterInitializationMode",
-                    (a.enter_init)(c),
+                    (a.enter_initialization_mode)(c),
                     st == "Instantiated",
                 ),
                 ("fmi2DoStep", (a.do_step)(c, t, H, 0), st == "StepComplete"),
@@ -319,7 +315,7 @@ fn misuse_and_recovery() {
                 ("fmi2Terminate", (a.terminate)(c), st == "StepComplete"),
                 (
                     "fmi2ExitInitializationMode",
-                    (a.exit_init)(c),
+                    (a.exit_initialization_mode)(c),
                     st == "InitializationMode",
                 ),
             ]
@@ -608,9 +604,9 @@ fn fuzz_calls() {
                     rng.below(2) as c_int,
                     rng.real().abs(),
                 ),
-                6 => (a.enter_init)(c),
+                6 => (a.enter_initialization_mode)(c),
                 7 => {
-                    let s = (a.exit_init)(c);
+                    let s = (a.exit_initialization_mode)(c);
                     if s == OK {
                         let mut tm = 0.0;
                         (a.get_real_status)(c, 2, &mut tm);
@@ -664,10 +660,10 @@ fn fuzz_calls() {
                 14 => {
                     if let Some(&st) = states.last() {
                         let mut size = 0;
-                        let s = (a.serialized_size)(c, st, &mut size);
+                        let s = (a.serialized_fmu_state_size)(c, st, &mut size);
                         if s == OK {
                             let mut b = vec![0u8; size];
-                            let s2 = (a.serialize)(c, st, b.as_mut_ptr().cast(), size);
+                            let s2 = (a.serialize_fmu_state)(c, st, b.as_mut_ptr().cast(), size);
                             blobs.push(b);
                             if blobs.len() > 6 {
                                 blobs.remove(1);
@@ -677,16 +673,16 @@ fn fuzz_calls() {
                             s
                         }
                     } else {
-                        (a.serialized_size)(c, ptr::null_mut(), &mut 0)
+                        (a.serialized_fmu_state_size)(c, ptr::null_mut(), &mut 0)
                     }
                 }
                 16 | 17 => {
                     // a whole initialization, so that stepping gets exercised
                     (a.reset)(c);
                     (a.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0);
-                    (a.enter_init)(c);
+                    (a.enter_initialization_mode)(c);
                     t = 0.0;
-                    (a.exit_init)(c)
+                    (a.exit_initialization_mode)(c)
                 }
                 _ => {
                     let mut b = rng
@@ -697,7 +693,7 @@ fn fuzz_calls() {
                         b[i] = rng.next() as u8;
                     }
                     let mut st: fmi2FMUstate = ptr::null_mut();
-                    let s = (a.deserialize)(c, b.as_ptr().cast(), b.len(), &mut st);
+                    let s = (a.deserialize_fmu_state)(c, b.as_ptr().cast(), b.len(), &mut st);
                     if s == OK {
                         states.push(st);
                     }

@@ -6,7 +6,7 @@ pub mod suite;
 
 use crate::build::library;
 use rijke_fmi_export::{Layout, VarKind};
-use rijke_fmi_sys::fmi3::*;
+pub use rijke_fmi_sys::fmi3::*;
 use std::ffi::{c_int, c_void, CStr, CString};
 use std::path::Path;
 use std::ptr;

@@ -764,26 +764,50 @@ pub fn matrix_functions() -> Vec<&'static str> {
         .collect()
 }
 
+/// Where the instance of the matrix is: its state and FMU time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct At(St, f64);
+
+/// Bring the matrix's instance from `cur` to `st` with as few plant builds as possible
+/// (only a way into StepMode from elsewhere initializes the model); returns the new place.
+fn ensure(s: &Subject, f: &Fmu, cur: At, st: St) -> At {
+    match (cur.0, st) {
+        (a, b) if a == b => cur,
+        (St::StepMode, St::Terminated) => {
+            assert_eq!(f.terminate(), OK, "{}", f.rec.dump());
+            At(St::Terminated, cur.1)
+        }
+        _ => {
+            assert_eq!(f.reset(), OK, "{}", f.rec.dump());
+            let t = drive(s, f, st);
+            At(st, t)
+        }
+    }
+}
+
 /// Every function in every reachable state: legal calls succeed, illegal and unsupported
 /// ones return fmi3Error with a log naming the function and the state, and enter
-/// Terminated; Reset then gives a run bit-identical to a clean one. Returns the table.
+/// Terminated; after each of those, Reset gives a run bit-identical to a clean one.
+/// Returns the table.
 pub fn misuse_matrix(s: &Subject) -> Vec<String> {
     let funcs = matrix_functions();
     assert_eq!(funcs.len(), 72);
     let blob = s.fmu().snapshot_bytes();
     let mut table = Vec::new();
     let mut f = s.fmu();
+    // `saved`: a live FMU state of the instance, taken in Instantiated.
+    let mut saved: fmi3FMUState = ptr::null_mut();
+    assert_eq!(f.get_state(&mut saved), OK);
+    let mut cur = At(St::Instantiated, 0.0);
     for st in STATES {
         for &func in &funcs {
-            assert_eq!(
-                f.reset(),
-                OK,
-                "reset before {func} in {st:?}: {}",
-                f.rec.dump()
-            );
-            let mut saved: fmi3FMUState = ptr::null_mut();
-            assert_eq!(f.get_state(&mut saved), OK);
-            let t = drive(s, &f, st);
+            if saved.is_null() {
+                assert_eq!(f.reset(), OK);
+                assert_eq!(f.get_state(&mut saved), OK);
+                cur = At(St::Instantiated, 0.0);
+            }
+            cur = ensure(s, &f, cur, st);
+            let t = cur.1;
             f.rec.clear();
             let r = call_valid(s, &f, func, t, &mut saved, &blob);
             let log = f.rec.take();
@@ -818,9 +842,6 @@ pub fn misuse_matrix(s: &Subject) -> Vec<String> {
                     );
                 }
             }
-            if r == ERROR {
-                assert_terminated(&f, &format!("{func} in {st:?}"));
-            }
             let first = log
                 .iter()
                 .find(|e| e.status >= ERROR)
@@ -839,20 +860,33 @@ pub fn misuse_matrix(s: &Subject) -> Vec<String> {
                     .take(90)
                     .collect::<String>()
             ));
-            if func == "fmi3FreeInstance" {
-                f.c = ptr::null_mut(); // freed (with its FMU states)
-                f = s.fmu();
+            if r == ERROR {
+                assert_terminated(&f, &format!("{func} in {st:?}"));
+                s.check_recovery(&f, &format!("{func} in {st:?}"));
+                cur = At(St::StepMode, 3.0 * s.h);
                 continue;
             }
-            if func != "fmi3FreeFMUState" {
-                assert_eq!(f.free_state(&mut saved), OK, "{}", f.rec.dump());
-            }
-            if r != OK {
-                s.check_recovery(&f, &format!("{func} in {st:?}"));
-            }
+            // where the legal call left the instance
+            cur = match func {
+                "fmi3FreeInstance" => {
+                    f.c = ptr::null_mut(); // freed (with its FMU states)
+                    f = s.fmu();
+                    saved = ptr::null_mut();
+                    At(St::Instantiated, 0.0)
+                }
+                "fmi3Reset" | "fmi3SetFMUState" => At(St::Instantiated, 0.0),
+                "fmi3EnterInitializationMode" => At(St::InitializationMode, 0.0),
+                "fmi3ExitInitializationMode" => At(St::StepMode, 0.0),
+                "fmi3Terminate" => At(St::Terminated, t),
+                "fmi3DoStep" => At(St::StepMode, t + s.h),
+                _ => cur,
+            };
         }
         s.check_recovery(&f, &format!("after matrix row {st:?}"));
+        cur = At(St::StepMode, 3.0 * s.h);
     }
+    let _ = cur;
+    assert_eq!(f.free_state(&mut saved), OK);
     // SetFMUState leaves Terminated (after an error) for the saved state.
     assert_eq!(f.reset(), OK);
     f.init();

@@ -228,6 +228,29 @@ impl CoSimModel for ModalLqg {
     }
 
     fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        let (start, next_sample, ctl) = self.parse_state(bytes)?;
+        self.start = start;
+        self.next_sample = next_sample;
+        self.ctl = ctl;
+        Ok(())
+    }
+
+    /// Every controller internal (estimator states, switch-on times, held values, start
+    /// time) of well-formed model bytes must be finite: a NaN/Inf would otherwise be reset
+    /// to zero silently on the next step. Bytes of another length are left to
+    /// `restore_state`, which rejects them at SetFMUstate as before.
+    fn validate_state(&self, bytes: &[u8]) -> Result<(), String> {
+        let len = 16 + 8 * (self.ctl.last_p.len() + self.ctl.last_v.len()) + self.ctl.bytes_len();
+        if bytes.len() != len {
+            return Ok(());
+        }
+        self.parse_state(bytes).map(|_| ())
+    }
+}
+
+impl ModalLqg {
+    /// The model bytes of an FMU state as (start time, next sample, controller), checked.
+    fn parse_state(&self, bytes: &[u8]) -> Result<(f64, u64, ModalController), String> {
         let k = self.ctl.last_p.len() + self.ctl.last_v.len();
         let head = 16 + 8 * k;
         if bytes.len() < head {
@@ -262,10 +285,8 @@ impl CoSimModel for ModalLqg {
         {
             return Err(format!("controller state: held value {x} is not finite"));
         }
-        self.start = start;
-        self.next_sample = u64::from_le_bytes(bytes[8..16].try_into().unwrap());
-        self.ctl = ctl;
-        Ok(())
+        let next_sample = u64::from_le_bytes(bytes[8..16].try_into().unwrap());
+        Ok((start, next_sample, ctl))
     }
 }
 

@@ -763,3 +763,49 @@ fn enormous_step_is_discarded() {
         println!("{r}");
     }
 }
+
+/// Corrupted controller internals (checksum recomputed): a NaN/Inf in an estimator state or
+/// a switch-on time is rejected at DeSerializeFMUstate with a message naming it; the
+/// instance keeps its state (before, the state was accepted and the estimator silently
+/// reset to zero on the next step).
+#[test]
+fn nonfinite_controller_internals_rejected() {
+    // model bytes: start, sample counter, 3 held pressures, 3 held commands, then per mode
+    // `enabled` (1 byte), `t_on`, the estimator state
+    let t_on0 = 16 + 48 + 1;
+    let z0 = t_on0 + 8;
+    let f = fmu();
+    f.init();
+    let (_, t) = run(&f, 0.0, 0, 7);
+    let good = f.snapshot_bytes();
+    let (cont, _) = run(&f, t, 7, 5);
+    assert_eq!(load_blob(&f, &good), OK);
+    let cases: [(&str, usize, f64, &str); 3] = [
+        ("estimator state NaN", z0, f64::NAN, "z[0]"),
+        ("estimator state Inf", z0 + 16, f64::INFINITY, "z[2]"),
+        ("switch-on time -Inf", t_on0, f64::NEG_INFINITY, "t_on"),
+    ];
+    for (what, at, x, needle) in cases {
+        let b = craft(&good, |s| {
+            s.model[at..at + 8].copy_from_slice(&x.to_le_bytes())
+        });
+        f.rec.clear();
+        let mut st: fmi2FMUstate = ptr::null_mut();
+        assert_eq!(f.deserialize(&b, &mut st), ERROR, "{what}");
+        assert!(st.is_null());
+        assert!(
+            f.rec.contains(&[
+                "fmi2DeSerializeFMUstate",
+                "model state rejected",
+                needle,
+                "not finite"
+            ]),
+            "{what}: {}",
+            f.rec.dump()
+        );
+        println!("| {what} | fmi2Error | {} |", f.rec.errors().join(" / "));
+        // FMI 2.0: the rejected call changed nothing
+        assert_eq!(run(&f, t, 7, 5).0, cont, "{what}");
+        assert_eq!(load_blob(&f, &good), OK);
+    }
+}

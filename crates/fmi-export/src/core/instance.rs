@@ -494,8 +494,12 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
         snapshot::serialize(s, F::STATE_MAGIC, &self.token)
     }
 
-    /// A snapshot from serialized bytes, validated against this FMU.
+    /// A snapshot from serialized bytes, validated against this FMU (layer and model).
     pub(crate) fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot, String> {
-        snapshot::deserialize(bytes, F::STATE_MAGIC, &self.token, &self.layout)
+        let s = snapshot::deserialize(bytes, F::STATE_MAGIC, &self.token, &self.layout)?;
+        self.model
+            .validate_state(&s.model)
+            .map_err(|e| format!("model state rejected: {e}"))?;
+        Ok(s)
     }
 }

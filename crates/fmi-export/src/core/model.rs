@@ -247,6 +247,14 @@ pub trait CoSimModel: Sized + Send + 'static {
 
     /// Inverse of [`save_state`](Self::save_state); must reject malformed bytes with `Err`.
     fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String>;
+
+    /// Checks model bytes of a deserialized FMU state without restoring them, so that
+    /// DeSerializeFMUstate already rejects a state that [`restore_state`](Self::restore_state)
+    /// would refuse (the message names what is wrong). Default: accept (the model decides
+    /// at SetFMUstate).
+    fn validate_state(&self, _bytes: &[u8]) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 /// Experiment settings (FMI 2.0 SetupExperiment, FMI 3.0 EnterInitializationMode).

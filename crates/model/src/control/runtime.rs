@@ -225,9 +225,16 @@ impl ModalController {
         out
     }
 
-    /// Restores from [`to_bytes`](Self::to_bytes); errors (no change) on a length mismatch.
+    /// The length of [`to_bytes`](Self::to_bytes).
+    pub fn bytes_len(&self) -> usize {
+        self.modes.iter().map(|m| 1 + 8 * (1 + m.z.len())).sum()
+    }
+
+    /// Restores from [`to_bytes`](Self::to_bytes); errors (no change) on a length mismatch
+    /// or a non-finite switch-on time or estimator state (which [`step`](Self::step) would
+    /// otherwise silently reset to zero), naming the mode and the value.
     pub fn from_bytes(&mut self, bytes: &[u8]) -> Result<(), String> {
-        let need: usize = self.modes.iter().map(|m| 1 + 8 * (1 + m.z.len())).sum();
+        let need = self.bytes_len();
         if bytes.len() != need {
             return Err(format!(
                 "controller state: {} bytes, expected {need}",
@@ -240,14 +247,35 @@ impl ModalController {
             f64::from_le_bytes(b)
         };
         let mut o = 0;
-        for m in &mut self.modes {
-            m.enabled = bytes[o] != 0;
-            m.t_on = f64_at(o + 1);
+        let mut parsed = Vec::with_capacity(self.modes.len());
+        for m in &self.modes {
+            let enabled = bytes[o] != 0;
+            let t_on = f64_at(o + 1);
+            if !t_on.is_finite() {
+                return Err(format!(
+                    "controller state: switch-on time t_on of mode {} is {t_on}, not finite",
+                    m.label
+                ));
+            }
             o += 9;
+            let mut z = Vec::with_capacity(m.z.len());
             for j in 0..m.z.len() {
-                m.z[j] = f64_at(o);
+                let x = f64_at(o);
+                if !x.is_finite() {
+                    return Err(format!(
+                        "controller state: estimator state z[{j}] of mode {} is {x}, not finite",
+                        m.label
+                    ));
+                }
+                z.push(x);
                 o += 8;
             }
+            parsed.push((enabled, t_on, z));
+        }
+        for (m, (enabled, t_on, z)) in self.modes.iter_mut().zip(parsed) {
+            m.enabled = enabled;
+            m.t_on = t_on;
+            m.z.copy_from_slice(&z);
         }
         Ok(())
     }

@@ -15,6 +15,11 @@
 //!
 //! x86_64 Linux only (the FMI 2.0 logger trick, `/proc/self/statm`, `malloc_trim`).
 #![deny(unsafe_op_in_unsafe_fn)]
+// The helpers hand FMU-state and callback pointers to the FMU unchecked on purpose: the FMU
+// must validate every FMU-state pointer against its own live states before any use (which
+// is what the tests exercise, with NULL, freed and foreign pointers), and the callback
+// structs come from `callbacks()` or are NULL.
+#![allow(clippy::not_unsafe_ptr_arg_deref)]
 
 pub mod blob;
 pub mod build;

@@ -3,6 +3,7 @@
 /// xorshift64*.
 pub struct Rng(pub u64);
 
+#[allow(clippy::should_implement_trait)] // an endless generator, not an iterator
 impl Rng {
     pub fn next(&mut self) -> u64 {
         let mut x = self.0;

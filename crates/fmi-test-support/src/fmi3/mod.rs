@@ -39,7 +39,11 @@ pub fn status_name(s: c_int) -> &'static str {
     fmi3Status::from_raw(s).map_or("INVALID", fmi3Status::name)
 }
 
-/// The recording `logMessage` (its environment must be a `&Recorder`).
+/// The recording `logMessage`.
+///
+/// # Safety
+/// `env` must point to a live [`Recorder`]; `message` and `category` are NULL (category
+/// only) or NUL-terminated strings.
 pub unsafe extern "C" fn record(
     env: fmi3InstanceEnvironment,
     status: c_int,

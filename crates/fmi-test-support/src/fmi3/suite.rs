@@ -935,113 +935,141 @@ pub fn null_pointers(s: &Subject) {
     let mut st: fmi3FMUState = ptr::null_mut();
     assert_eq!(f.get_state(&mut st), OK);
     type Case<'a> = (&'a str, &'a str, Box<dyn Fn(&Fmu) -> c_int + 'a>);
-    // SAFETY (all closures): live instance; the NULL pointers are what is tested, every
-    // non-NULL pointer is valid for the length passed.
     let cases: Vec<Case> = vec![
         (
             "GetFloat64 NULL valueReferences",
             "fmi3GetFloat64",
-            Box::new(|f: &Fmu| unsafe {
-                (f.api.get_float64)(f.c, ptr::null(), 1, x.clone().as_mut_ptr(), n_out)
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.get_float64)(f.c, ptr::null(), 1, x.clone().as_mut_ptr(), n_out) }
             }),
         ),
         (
             "GetFloat64 NULL values",
             "fmi3GetFloat64",
-            Box::new(|f: &Fmu| unsafe {
-                (f.api.get_float64)(f.c, v.as_ptr(), 1, ptr::null_mut(), n_out)
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.get_float64)(f.c, v.as_ptr(), 1, ptr::null_mut(), n_out) }
             }),
         ),
         (
             "SetFloat64 NULL values",
             "fmi3SetFloat64",
-            Box::new(|f: &Fmu| unsafe {
-                (f.api.set_float64)(f.c, v.as_ptr(), 1, ptr::null(), n_out)
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.set_float64)(f.c, v.as_ptr(), 1, ptr::null(), n_out) }
             }),
         ),
         (
             "SetFloat64 NULL valueReferences",
             "fmi3SetFloat64",
-            Box::new(|f: &Fmu| unsafe {
-                (f.api.set_float64)(f.c, ptr::null(), 1, x.as_ptr(), n_out)
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.set_float64)(f.c, ptr::null(), 1, x.as_ptr(), n_out) }
             }),
         ),
         (
             "GetInt32 NULL values",
             "fmi3GetInt32",
-            Box::new(|f: &Fmu| unsafe {
-                (f.api.get_int32)(f.c, v.as_ptr(), 1, ptr::null_mut(), 1)
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.get_int32)(f.c, v.as_ptr(), 1, ptr::null_mut(), 1) }
             }),
         ),
         (
             "SetInt32 NULL values",
             "fmi3SetInt32",
-            Box::new(|f: &Fmu| unsafe { (f.api.set_int32)(f.c, v.as_ptr(), 1, ptr::null(), 1) }),
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.set_int32)(f.c, v.as_ptr(), 1, ptr::null(), 1) }
+            }),
         ),
         (
             "GetBoolean NULL values",
             "fmi3GetBoolean",
-            Box::new(|f: &Fmu| unsafe {
-                (f.api.get_boolean)(f.c, v.as_ptr(), 1, ptr::null_mut(), 1)
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.get_boolean)(f.c, v.as_ptr(), 1, ptr::null_mut(), 1) }
             }),
         ),
         (
             "SetBoolean NULL values",
             "fmi3SetBoolean",
-            Box::new(|f: &Fmu| unsafe { (f.api.set_boolean)(f.c, v.as_ptr(), 1, ptr::null(), 1) }),
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.set_boolean)(f.c, v.as_ptr(), 1, ptr::null(), 1) }
+            }),
         ),
         (
             "GetString NULL values",
             "fmi3GetString",
-            Box::new(|f: &Fmu| unsafe {
-                (f.api.get_string)(f.c, v.as_ptr(), 1, ptr::null_mut(), 1)
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.get_string)(f.c, v.as_ptr(), 1, ptr::null_mut(), 1) }
             }),
         ),
         (
             "SetString NULL values",
             "fmi3SetString",
-            Box::new(|f: &Fmu| unsafe { (f.api.set_string)(f.c, v.as_ptr(), 1, ptr::null(), 1) }),
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.set_string)(f.c, v.as_ptr(), 1, ptr::null(), 1) }
+            }),
         ),
         (
             "SetString NULL string",
             "fmi3SetString",
-            Box::new(|f: &Fmu| unsafe {
-                let p: [fmi3String; 1] = [ptr::null()];
-                (f.api.set_string)(f.c, v.as_ptr(), 1, p.as_ptr(), 1)
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe {
+                    let p: [fmi3String; 1] = [ptr::null()];
+                    (f.api.set_string)(f.c, v.as_ptr(), 1, p.as_ptr(), 1)
+                }
             }),
         ),
         (
             "GetFloat32 NULL values",
             "fmi3GetFloat32",
-            Box::new(|f: &Fmu| unsafe {
-                (f.api.get_float32)(f.c, v.as_ptr(), 1, ptr::null_mut(), 1)
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.get_float32)(f.c, v.as_ptr(), 1, ptr::null_mut(), 1) }
             }),
         ),
         (
             "GetBinary NULL values",
             "fmi3GetBinary",
-            Box::new(|f: &Fmu| unsafe {
-                (f.api.get_binary)(f.c, v.as_ptr(), 1, ptr::null_mut(), ptr::null_mut(), 1)
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe {
+                    (f.api.get_binary)(f.c, v.as_ptr(), 1, ptr::null_mut(), ptr::null_mut(), 1)
+                }
             }),
         ),
         (
             "SetBinary NULL values",
             "fmi3SetBinary",
-            Box::new(|f: &Fmu| unsafe {
-                (f.api.set_binary)(f.c, v.as_ptr(), 1, ptr::null(), ptr::null(), 1)
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.set_binary)(f.c, v.as_ptr(), 1, ptr::null(), ptr::null(), 1) }
             }),
         ),
         (
             "SetDebugLogging NULL categories",
             "fmi3SetDebugLogging",
-            Box::new(|f: &Fmu| unsafe { (f.api.set_debug_logging)(f.c, true, 2, ptr::null()) }),
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.set_debug_logging)(f.c, true, 2, ptr::null()) }
+            }),
         ),
         (
             "SetDebugLogging NULL category name",
             "fmi3SetDebugLogging",
-            Box::new(|f: &Fmu| unsafe {
-                let p: [fmi3String; 1] = [ptr::null()];
-                (f.api.set_debug_logging)(f.c, true, 1, p.as_ptr())
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe {
+                    let p: [fmi3String; 1] = [ptr::null()];
+                    (f.api.set_debug_logging)(f.c, true, 1, p.as_ptr())
+                }
             }),
         ),
         (
@@ -1052,50 +1080,68 @@ pub fn null_pointers(s: &Subject) {
         (
             "GetFMUState NULL pointer",
             "fmi3GetFMUState",
-            Box::new(|f: &Fmu| unsafe { (f.api.get_fmu_state)(f.c, ptr::null_mut()) }),
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.get_fmu_state)(f.c, ptr::null_mut()) }
+            }),
         ),
         (
             "GetFMUState foreign *FMUState",
             "fmi3GetFMUState",
-            Box::new(|f: &Fmu| unsafe {
-                let mut bogus = 8usize as fmi3FMUState;
-                (f.api.get_fmu_state)(f.c, &mut bogus)
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe {
+                    let mut bogus = 8usize as fmi3FMUState;
+                    (f.api.get_fmu_state)(f.c, &mut bogus)
+                }
             }),
         ),
         (
             "SetFMUState NULL",
             "fmi3SetFMUState",
-            Box::new(|f: &Fmu| unsafe { (f.api.set_fmu_state)(f.c, ptr::null_mut()) }),
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.set_fmu_state)(f.c, ptr::null_mut()) }
+            }),
         ),
         (
             "SetFMUState not a state of this instance",
             "fmi3SetFMUState",
-            Box::new(|f: &Fmu| unsafe { (f.api.set_fmu_state)(f.c, 8usize as fmi3FMUState) }),
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.set_fmu_state)(f.c, 8usize as fmi3FMUState) }
+            }),
         ),
         (
             "FreeFMUState NULL pointer",
             "fmi3FreeFMUState",
-            Box::new(|f: &Fmu| unsafe { (f.api.free_fmu_state)(f.c, ptr::null_mut()) }),
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.free_fmu_state)(f.c, ptr::null_mut()) }
+            }),
         ),
         (
             "SerializedFMUStateSize NULL size",
             "fmi3SerializedFMUStateSize",
-            Box::new(|f: &Fmu| unsafe {
-                (f.api.serialized_fmu_state_size)(f.c, st, ptr::null_mut())
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.serialized_fmu_state_size)(f.c, st, ptr::null_mut()) }
             }),
         ),
         (
             "SerializedFMUStateSize NULL state",
             "fmi3SerializedFMUStateSize",
-            Box::new(|f: &Fmu| unsafe {
-                (f.api.serialized_fmu_state_size)(f.c, ptr::null_mut(), &mut 0)
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.serialized_fmu_state_size)(f.c, ptr::null_mut(), &mut 0) }
             }),
         ),
         (
             "SerializeFMUState NULL data",
             "fmi3SerializeFMUState",
-            Box::new(|f: &Fmu| unsafe {
-                (f.api.serialize_fmu_state)(f.c, st, ptr::null_mut(), 1 << 24)
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe { (f.api.serialize_fmu_state)(f.c, st, ptr::null_mut(), 1 << 24) }
             }),
         ),
         (
@@ -1106,31 +1152,40 @@ pub fn null_pointers(s: &Subject) {
         (
             "DeserializeFMUState NULL data",
             "fmi3DeserializeFMUState",
-            Box::new(|f: &Fmu| unsafe {
-                (f.api.deserialize_fmu_state)(f.c, ptr::null(), 100, &mut ptr::null_mut())
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe {
+                    (f.api.deserialize_fmu_state)(f.c, ptr::null(), 100, &mut ptr::null_mut())
+                }
             }),
         ),
         (
             "DeserializeFMUState NULL state pointer",
             "fmi3DeserializeFMUState",
-            Box::new(|f: &Fmu| unsafe {
-                (f.api.deserialize_fmu_state)(f.c, blob.as_ptr(), blob.len(), ptr::null_mut())
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe {
+                    (f.api.deserialize_fmu_state)(f.c, blob.as_ptr(), blob.len(), ptr::null_mut())
+                }
             }),
         ),
         (
             "DoStep NULL out pointers",
             "fmi3DoStep",
-            Box::new(|f: &Fmu| unsafe {
-                (f.api.do_step)(
-                    f.c,
-                    t,
-                    s.h,
-                    false,
-                    ptr::null_mut(),
-                    ptr::null_mut(),
-                    ptr::null_mut(),
-                    ptr::null_mut(),
-                )
+            Box::new(|f: &Fmu| {
+                // SAFETY: live instance; NULL is what is tested, other pointers are valid.
+                unsafe {
+                    (f.api.do_step)(
+                        f.c,
+                        t,
+                        s.h,
+                        false,
+                        ptr::null_mut(),
+                        ptr::null_mut(),
+                        ptr::null_mut(),
+                        ptr::null_mut(),
+                    )
+                }
             }),
         ),
     ];
@@ -1141,6 +1196,7 @@ pub fn null_pointers(s: &Subject) {
         let r = call(&f);
         assert_rejected(&f, r, &[needle], what);
     }
+    drop(cases);
     // NULL arrays with zero lengths are fine.
     assert_eq!(f.set_state(st), OK);
     // SAFETY: zero-length arrays are not touched.
@@ -1159,7 +1215,6 @@ pub fn null_pointers(s: &Subject) {
     // and the instance continues as if nothing had happened
     let (after, _) = s.run(&f, t, 2, 3);
     assert_eq!(after, s.reference(5)[2 * s.n_out()..].to_vec());
-    let mut st = st;
     assert_eq!(f.free_state(&mut st), OK);
     s.check_recovery(&f, "after NULL pointers");
 }
@@ -1402,7 +1457,6 @@ pub fn bad_references(s: &Subject) {
     // the rejected sets changed nothing: the continuation equals the clean run's
     let (after, _) = s.run(&f, t, 2, 3);
     assert_eq!(after, s.reference(5)[2 * s.n_out()..].to_vec());
-    let mut st = st;
     assert_eq!(f.free_state(&mut st), OK);
     s.check_recovery(&f, "after bad references");
     assert!(rows.len() > 40, "{}", rows.len());
@@ -2096,15 +2150,13 @@ pub fn fuzz(s: &Subject, n: usize, seed: u64) -> String {
             f.rec.dump()
         );
         counts[r as usize] += 1;
-        if func == 2 || func == 3 {
-            if r == OK {
-                assert!(
-                    out_r[..nv].iter().all(|x| x.is_finite()),
-                    "{}: GetFloat64 handed out {:?}",
-                    s.name,
-                    &out_r[..nv]
-                );
-            }
+        if (func == 2 || func == 3) && r == OK {
+            assert!(
+                out_r[..nv].iter().all(|x| x.is_finite()),
+                "{}: GetFloat64 handed out {:?}",
+                s.name,
+                &out_r[..nv]
+            );
         }
         if r == ERROR {
             // FMI 3.0: every error enters Terminated (from where Reset recovers).

@@ -251,6 +251,32 @@ impl Fmu {
         // SAFETY: live instance; both arrays hold `vrs.len()` elements.
         unsafe { (self.api.set_boolean)(self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
     }
+    /// GetString, copied out at once (the FMU's strings live until its next GetString).
+    pub fn get_string(&self, vrs: &[u32]) -> Result<Vec<String>, c_int> {
+        let mut out: Vec<fmi2String> = vec![ptr::null(); vrs.len()];
+        // SAFETY: live instance; both arrays hold `vrs.len()` elements; the returned
+        // strings are NUL-terminated and valid until the next GetString.
+        unsafe {
+            let s = (self.api.get_string)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr());
+            if s != OK {
+                return Err(s);
+            }
+            Ok(out
+                .iter()
+                .map(|&p| {
+                    assert!(!p.is_null(), "GetString returned OK with a NULL string");
+                    CStr::from_ptr(p).to_string_lossy().into_owned()
+                })
+                .collect())
+        }
+    }
+    pub fn set_string(&self, vrs: &[u32], v: &[&str]) -> c_int {
+        assert_eq!(vrs.len(), v.len());
+        let cs: Vec<CString> = v.iter().map(|s| CString::new(*s).unwrap()).collect();
+        let ps: Vec<fmi2String> = cs.iter().map(|c| c.as_ptr()).collect();
+        // SAFETY: live instance; both arrays hold `vrs.len()` elements.
+        unsafe { (self.api.set_string)(self.c, vrs.as_ptr(), vrs.len(), ps.as_ptr()) }
+    }
     pub fn get_state(&self, s: &mut fmi2FMUstate) -> c_int {
         // SAFETY: live instance; `s` is a writable FMU-state pointer.
         unsafe { (self.api.get_fmu_state)(self.c, s) }

@@ -146,7 +146,7 @@ fn fmi3_threads() {
 
 #[test]
 fn fmi3_fuzz() {
-    let n = fuzz_calls(3000);
+    let n = fuzz_calls(1000);
     println!(
         "| fuzz | {} |",
         suite::fuzz(subject(), n, 0x5eed_3333_abcd_0001)

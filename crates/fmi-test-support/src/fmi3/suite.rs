@@ -1925,6 +1925,10 @@ pub fn fuzz(s: &Subject, n: usize, seed: u64) -> String {
     let mut counts = [0usize; 5];
     let (mut resets, mut inits) = (0, 0);
     let mut t = 0.0;
+    // The calling-sequence state as far as known (None: after SetFMUState), and the
+    // input step counter of the progress calls.
+    let mut phase = Some(St::Instantiated);
+    let mut k = 0usize;
     let pick_state =
         |rng: &mut Rng, states: &[fmi3FMUState], freed: &[fmi3FMUState]| match rng.below(4) {
             0 if !freed.is_empty() => rng.pick(freed),
@@ -1971,6 +1975,47 @@ pub fn fuzz(s: &Subject, n: usize, seed: u64) -> String {
         let mut out_i = vec![0i32; cap];
         let mut out_b = vec![0u8; cap];
         let mut out_s: Vec<fmi3String> = vec![ptr::null(); cap];
+        // Now and then the next call of a normal calling sequence, so that the random
+        // calls also meet an initialized, stepping instance.
+        if rng.chance(0.3) {
+            let r = match phase {
+                Some(St::Instantiated) => f.enter(),
+                Some(St::InitializationMode) => f.exit(),
+                Some(St::StepMode) => {
+                    let _ = f.set_f64(&s.input_vrs(), &(s.input)(k));
+                    k += 1;
+                    f.step(t, s.h)
+                }
+                _ => f.reset(),
+            };
+            assert!(
+                (0..=3).contains(&r),
+                "{}: progress call: status {r}",
+                s.name
+            );
+            counts[r as usize] += 1;
+            phase = match (r, phase) {
+                (ERROR, _) => Some(St::Terminated),
+                (DISCARD, p) => p,
+                (_, Some(St::Instantiated)) => Some(St::InitializationMode),
+                (_, Some(St::InitializationMode)) => {
+                    inits += 1;
+                    t = 0.0;
+                    Some(St::StepMode)
+                }
+                (_, Some(St::StepMode)) => {
+                    t += s.h;
+                    Some(St::StepMode)
+                }
+                _ => {
+                    resets += 1;
+                    t = 0.0;
+                    Some(St::Instantiated)
+                }
+            };
+            f.rec.clear();
+            continue;
+        }
         let func = rng.below(30);
         // SAFETY: every non-NULL pointer is valid for its length (buffers hold `cap` >= nv
         // elements); FMU-state pointers are live or freed ones of this instance (checked by
@@ -2158,6 +2203,15 @@ pub fn fuzz(s: &Subject, n: usize, seed: u64) -> String {
                 &out_r[..nv]
             );
         }
+        phase = match (r, func) {
+            (ERROR, _) => Some(St::Terminated),
+            (OK, 9) => Some(St::InitializationMode),
+            (OK, 10) => Some(St::StepMode),
+            (OK, 14) => Some(St::Terminated),
+            (OK, 15) => Some(St::Instantiated),
+            (OK, 17) => None,
+            _ => phase,
+        };
         if r == ERROR {
             // FMI 3.0: every error enters Terminated (from where Reset recovers).
             if rng.chance(0.5) {
@@ -2166,6 +2220,7 @@ pub fn fuzz(s: &Subject, n: usize, seed: u64) -> String {
                 let r = unsafe { (a.reset)(c) };
                 assert_eq!(r, OK, "Reset after error: {}", f.rec.dump());
                 t = 0.0;
+                phase = Some(St::Instantiated);
             }
         }
         f.rec.clear();
@@ -2180,7 +2235,7 @@ pub fn fuzz(s: &Subject, n: usize, seed: u64) -> String {
         s.name
     );
     format!(
-        "{n} calls (seed {seed:#x}): OK {}, Warning {}, Discard {}, Error {}, Fatal {}; {resets} resets, {inits} initializations",
+        "{n} calls (seed {seed:#x}): OK {}, Warning {}, Discard {}, Error {}, Fatal {}; {resets} resets, {inits} initializations, {k} stepping steps",
         counts[0], counts[1], counts[2], counts[3], counts[4]
     )
 }

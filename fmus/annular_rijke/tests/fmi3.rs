@@ -111,6 +111,16 @@ fn fmi3_misuse_matrix() {
 }
 
 #[test]
+fn fmi3_terminated_after_error() {
+    suite::terminated_after_error(subject());
+}
+
+#[test]
+fn fmi3_logging() {
+    suite::logging(subject());
+}
+
+#[test]
 fn fmi3_null_pointers() {
     suite::null_pointers(subject());
 }

@@ -24,6 +24,7 @@ use rijke_fmu_models::controller::{ControllerVars, ModalLqg};
 use rijke_fmu_models::plant::{AnnularRijke, PlantVars};
 use std::path::{Path, PathBuf};
 use std::ptr;
+use std::sync::OnceLock;
 
 const H: f64 = 1.0 / 8192.0;
 const STEPS: usize = 100;
@@ -123,8 +124,11 @@ fn run_fmi2(prof: &Path, res: &Path) -> Vec<u64> {
 
 /// The closed loop through the FMI 3.0 face; returns the bits of p_mic[1] per step.
 fn run_fmi3(prof: &Path, res: &Path) -> Vec<u64> {
-    let pl: &'static Layout = Box::leak(Box::new(Layout::new(PlantVars::declarations())));
-    let cl: &'static Layout = Box::leak(Box::new(Layout::new(ControllerVars::declarations())));
+    // statics, not leaked boxes: valgrind reports them as reachable, not lost
+    static PL: OnceLock<Layout> = OnceLock::new();
+    static CL: OnceLock<Layout> = OnceLock::new();
+    let pl = PL.get_or_init(|| Layout::new(PlantVars::declarations()));
+    let cl = CL.get_or_init(|| Layout::new(ControllerVars::declarations()));
     let plant = fmi3::Fmu::new(
         fmi3::api_of(&prof.join("libAnnularRijke.so")),
         &rijke_fmi_export::fmi3::instantiation_token::<AnnularRijke>(),

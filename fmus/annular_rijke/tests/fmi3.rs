@@ -121,6 +121,14 @@ fn fmi3_logging() {
 }
 
 #[test]
+fn fmi3_description_matches_face() {
+    suite::description_matches(
+        subject(),
+        &rijke_fmi_export::fmi3::model_description_xml::<AnnularRijke>(),
+    );
+}
+
+#[test]
 fn fmi3_null_pointers() {
     suite::null_pointers(subject());
 }

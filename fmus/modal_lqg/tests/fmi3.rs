@@ -338,3 +338,42 @@ fn fmi3_nonfinite_controller_internals_rejected() {
     let (other, _) = s.run(&f, t, 7, 5);
     assert_ne!(other, cont, "the crafted estimator state is used");
 }
+
+/// Tunable parameters changed while stepping (Boolean enables, Float64 switch-on times)
+/// through the FMI 3.0 face give the FMI 2.0 face's run bit for bit; a rejected tunable
+/// (out of range) is reverted and terminates the FMI 3.0 instance.
+#[test]
+fn fmi3_tunables_equal_fmi2() {
+    let s = subject();
+    let f3 = fmu();
+    f3.init();
+    let f2 = s.fmu2();
+    f2.init();
+    let vr2 = |n: &str| rijke_fmi_test_support::vr_in(layout(), n);
+    let (in2, out2) = (s.scalars(s.inputs), s.scalars(s.outputs));
+    let mut t = 0.0;
+    let (mut b3, mut b2) = (Vec::new(), Vec::new());
+    for (k, (enable, t_on)) in [(false, 0.0), (true, 0.01), (true, 0.0), (false, 0.0)]
+        .into_iter()
+        .enumerate()
+    {
+        assert_eq!(f3.set_bool(&[f3.vr("enable_m5s")], &[enable]), OK);
+        assert_eq!(f3.set_f64(&[f3.vr("t_on_m6c")], &[t_on]), OK);
+        assert_eq!(f2.set_boolean(&[vr2("enable_m5s")], &[enable as i32]), 0);
+        assert_eq!(f2.set_real(&[vr2("t_on_m6c")], &[t_on]), 0);
+        let (b, t3) = s.run(&f3, t, 100 * k, 100);
+        b3.extend(b);
+        let (b, _) = f2.run_bits(&in2, input, &out2, (t, H), 100 * k, 100);
+        b2.extend(b);
+        t = t3;
+    }
+    assert!(b3 == b2, "tunable changes differ between the faces");
+    let r = f3.set_f64(&[f3.vr("t_on_m5c")], &[2e9]);
+    suite::assert_rejected(
+        &f3,
+        r,
+        &["fmi3SetFloat64", "'t_on_m5c'"],
+        "t_on out of range",
+    );
+    assert_eq!(f3.get_f64(&[f3.vr("t_on_m5c")]).unwrap(), vec![0.0]);
+}

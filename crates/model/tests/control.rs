@@ -415,3 +415,35 @@ fn each_controller_stabilises_only_its_own_mode() {
         assert!(unstable(&[0, 1, 2]).is_empty());
     }
 }
+
+#[test]
+fn runtime_from_bytes_rejects_non_finite_internals() {
+    let mut ctl = ModalController::new(nominal()).unwrap();
+    let p: [f64; 12] = std::array::from_fn(|k| (k as f64).cos());
+    for k in 0..20 {
+        ctl.step(k as f64 / 8192.0, &p);
+    }
+    let bytes = ctl.to_bytes();
+    let saved = ctl.state();
+    // per mode: enabled (1 byte), t_on (8), z (8 each)
+    let n0 = ctl.modes[0].z.len();
+    let z1 = 1 + 8 + 8 * n0 + 1 + 8; // z[0] of the second mode
+    for (at, x, needle) in [
+        (1 + 8, f64::NAN, "z[0]"),
+        (z1 + 8, f64::INFINITY, "z[1]"),
+        (1, f64::NEG_INFINITY, "t_on"),
+    ] {
+        let mut b = bytes.clone();
+        b[at..at + 8].copy_from_slice(&x.to_le_bytes());
+        let mut other = ctl.clone();
+        other.reset();
+        let before = other.state();
+        let e = other.from_bytes(&b).unwrap_err();
+        assert!(e.contains(needle) && e.contains("not finite"), "{e}");
+        assert_eq!(other.state(), before, "a rejected state changes nothing");
+    }
+    let mut other = ModalController::new(nominal()).unwrap();
+    other.from_bytes(&bytes).unwrap();
+    assert_eq!(other.state(), saved);
+    assert_eq!(ctl.bytes_len(), bytes.len());
+}

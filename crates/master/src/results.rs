@@ -77,7 +77,11 @@ fn push_number(line: &mut Vec<u8>, buf: &mut ryu::Buffer, x: f64) {
         return;
     }
     let s = buf.format_finite(x);
-    line.extend_from_slice(s.strip_suffix(".0").unwrap_or(s).as_bytes());
+    // Byte by byte: these copies are 1-24 bytes, where a call to memcpy costs more than
+    // the copy (measured: it was a sixth of a run recording every output).
+    for &b in s.strip_suffix(".0").unwrap_or(s).as_bytes() {
+        line.push(b);
+    }
 }
 
 /// Results kept in memory.

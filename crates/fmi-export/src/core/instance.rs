@@ -24,7 +24,7 @@ use super::face::{Face, Op};
 use super::machine::{self, Mask, State};
 use super::model::{CoSimModel, Context, Experiment, LogSink, Logger, Status, StepResult};
 use super::snapshot::{self, LayerState, Snapshot};
-use super::vars::{Layout, Value, VarKind, Variables};
+use super::vars::{Layout, ScalarMut, Value, VarKind, Variables};
 use std::ffi::CString;
 use std::marker::PhantomData;
 
@@ -307,6 +307,23 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
         }
     }
 
+    /// Check that scalar `i` exists and is a `kind`; else reject the call.
+    fn check_kind(&mut self, func: &str, i: u32, kind: VarKind) -> Result<(), Status> {
+        match self.layout.lookup(i) {
+            None => Err(self.reject(&format!("{func}: unknown value reference {i}"))),
+            Some((d, _)) if d.kind != kind => {
+                let msg = format!(
+                    "{func}: {} is a {}, not a {}",
+                    self.describe(i),
+                    F::type_name(d.kind),
+                    F::type_name(kind)
+                );
+                Err(self.reject(&msg))
+            }
+            Some(_) => Ok(()),
+        }
+    }
+
     /// Read the scalars `idx` (checked to exist) as `kind`; in order, or an error is logged.
     pub(crate) fn get_values(
         &mut self,
@@ -317,21 +334,7 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
         self.check_state(func, Op::Get)?;
         let mut out = Vec::with_capacity(idx.len());
         for &i in idx {
-            match self.layout.lookup(i) {
-                None => {
-                    return Err(self.reject(&format!("{func}: unknown value reference {i}")));
-                }
-                Some((d, _)) if d.kind != kind => {
-                    let msg = format!(
-                        "{func}: {} is a {}, not a {}",
-                        self.describe(i),
-                        F::type_name(d.kind),
-                        F::type_name(kind)
-                    );
-                    return Err(self.reject(&msg));
-                }
-                Some(_) => {}
-            }
+            self.check_kind(func, i, kind)?;
             match self.vars.value(i) {
                 Some(v) => out.push(v),
                 None => {
@@ -342,6 +345,60 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
         Ok(out)
     }
 
+    /// [`get_values`](Self::get_values) of Reals into `out`, without allocating: what every
+    /// communication step of a master calls.
+    pub(crate) fn get_reals(
+        &mut self,
+        func: &str,
+        idx: impl Iterator<Item = u32>,
+        out: &mut [f64],
+    ) -> Status {
+        if let Err(s) = self.check_state(func, Op::Get) {
+            return s;
+        }
+        for (i, o) in idx.zip(out) {
+            if let Err(s) = self.check_kind(func, i, VarKind::Real) {
+                return s;
+            }
+            match self.vars.scalar_mut(i) {
+                Some(ScalarMut::Real(x)) => *o = *x,
+                _ => return self.reject(&format!("{func}: no storage for value reference {i}")),
+            }
+        }
+        Status::Ok
+    }
+
+    /// Whether scalar `i` may take `v` in this state (type, settable, range); the message
+    /// that rejects the call otherwise. `Ok(true)` for a tunable parameter changed while
+    /// stepping.
+    fn check_set(&self, i: u32, v: &Value) -> Result<bool, String> {
+        let Some((d, e)) = self.layout.lookup(i) else {
+            return Err(format!("unknown value reference {i}"));
+        };
+        let problem = if d.kind != v.kind() {
+            format!(
+                "{} is a {}, not a {}",
+                self.describe(i),
+                F::type_name(d.kind),
+                F::type_name(v.kind())
+            )
+        } else if !machine::settable(d, self.state) {
+            format!(
+                "variable '{}' (causality {}, variability {}) cannot be set in state {}",
+                d.element_name(e),
+                d.causality.xml(),
+                d.effective_variability().xml(),
+                F::state_name(self.state)
+            )
+        } else {
+            match d.check_value(e, v) {
+                Ok(()) => return Ok(machine::is_tunable_change(d, self.state)),
+                Err(p) => p,
+            }
+        };
+        Err(format!("{problem}; nothing was set"))
+    }
+
     /// Set scalars `idx[k] = values[k]`, atomically (all or nothing), see the policies.
     pub(crate) fn set_values(&mut self, func: &str, idx: &[u32], values: Vec<Value>) -> Status {
         if let Err(s) = self.check_state(func, Op::Set) {
@@ -349,31 +406,10 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
         }
         let mut tunable = false;
         for (&i, v) in idx.iter().zip(&values) {
-            let Some((d, e)) = self.layout.lookup(i) else {
-                return self.reject(&format!("{func}: unknown value reference {i}"));
-            };
-            let problem = if d.kind != v.kind() {
-                Some(format!(
-                    "{} is a {}, not a {}",
-                    self.describe(i),
-                    F::type_name(d.kind),
-                    F::type_name(v.kind())
-                ))
-            } else if !machine::settable(d, self.state) {
-                Some(format!(
-                    "variable '{}' (causality {}, variability {}) cannot be set in state {}",
-                    d.element_name(e),
-                    d.causality.xml(),
-                    d.effective_variability().xml(),
-                    F::state_name(self.state)
-                ))
-            } else {
-                d.check_value(e, v).err()
-            };
-            if let Some(p) = problem {
-                return self.reject(&format!("{func}: {p}; nothing was set"));
+            match self.check_set(i, v) {
+                Ok(t) => tunable |= t,
+                Err(p) => return self.reject(&format!("{func}: {p}")),
             }
-            tunable |= machine::is_tunable_change(d, self.state);
         }
         let mut old = Vec::with_capacity(idx.len());
         for (&i, v) in idx.iter().zip(values) {
@@ -393,6 +429,37 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
             }
             if let Err(e) = self.model.tunable_changed(&self.vars, &self.ctx) {
                 return self.fail(&format!("{func}: model rejected tunable change: {e}"));
+            }
+        }
+        Status::Ok
+    }
+
+    /// [`set_values`](Self::set_values) of Reals without allocating (inputs every step);
+    /// a set that changes a tunable parameter takes the general path (validation, undo).
+    pub(crate) fn set_reals(
+        &mut self,
+        func: &str,
+        idx: impl Iterator<Item = u32> + Clone,
+        values: &[f64],
+    ) -> Status {
+        if let Err(s) = self.check_state(func, Op::Set) {
+            return s;
+        }
+        let mut tunable = false;
+        for (i, &x) in idx.clone().zip(values) {
+            match self.check_set(i, &Value::Real(x)) {
+                Ok(t) => tunable |= t,
+                Err(p) => return self.reject(&format!("{func}: {p}")),
+            }
+        }
+        if tunable {
+            let idx: Vec<u32> = idx.collect();
+            let vals = values.iter().map(|&x| Value::Real(x)).collect();
+            return self.set_values(func, &idx, vals);
+        }
+        for (i, &x) in idx.zip(values) {
+            if let Some(ScalarMut::Real(slot)) = self.vars.scalar_mut(i) {
+                *slot = x;
             }
         }
         Status::Ok

@@ -302,7 +302,7 @@ unsafe fn get_generic<M: CoSimModel, T>(
     unsafe { run::<M>(c, func, body) }
 }
 
-/// `fmi2GetReal`.
+/// `fmi2GetReal` (without allocating: a master calls it every step).
 ///
 /// # Safety
 /// See the module documentation.
@@ -312,15 +312,20 @@ pub unsafe fn get_real<M: CoSimModel>(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    let put = |_: &mut Inst<M>, vals: Vec<Value>, out: &mut [fmi2Real]| {
-        for (v, o) in vals.into_iter().zip(out) {
-            if let Value::Real(x) = v {
-                *o = x;
-            }
+    const F: &str = "fmi2GetReal";
+    let body = |inst: &mut Inst<M>| {
+        if let Err(s) = inst.check_state(F, Op::Get) {
+            return s;
         }
+        // SAFETY: `vr` and `value` hold `nvr` elements by the caller's contract.
+        let (Some(vrs), Some(out)) = (unsafe { slice(vr, nvr) }, unsafe { slice_mut(value, nvr) })
+        else {
+            return inst.reject(&format!("{F}: NULL vr or value array with nvr = {nvr}"));
+        };
+        inst.get_reals(F, vrs.iter().copied(), out)
     };
     // SAFETY: caller's contract.
-    unsafe { get_generic::<M, _>(c, "fmi2GetReal", VarKind::Real, vr, nvr, value, put) }
+    unsafe { run::<M>(c, F, body) }
 }
 
 /// `fmi2GetInteger`.
@@ -426,7 +431,7 @@ unsafe fn set_generic<M: CoSimModel, T: Copy>(
     unsafe { run::<M>(c, func, body) }
 }
 
-/// `fmi2SetReal`.
+/// `fmi2SetReal` (without allocating for inputs: a master calls it every step).
 ///
 /// # Safety
 /// See the module documentation.
@@ -436,8 +441,20 @@ pub unsafe fn set_real<M: CoSimModel>(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
+    const F: &str = "fmi2SetReal";
+    let body = |inst: &mut Inst<M>| {
+        if let Err(s) = inst.check_state(F, Op::Set) {
+            return s;
+        }
+        // SAFETY: `vr` and `value` hold `nvr` elements by the caller's contract.
+        let (Some(vrs), Some(vals)) = (unsafe { slice(vr, nvr) }, unsafe { slice(value, nvr) })
+        else {
+            return inst.reject(&format!("{F}: NULL vr or value array with nvr = {nvr}"));
+        };
+        inst.set_reals(F, vrs.iter().copied(), vals)
+    };
     // SAFETY: caller's contract.
-    unsafe { set_generic::<M, _>(c, "fmi2SetReal", vr, nvr, value, |v| Ok(Value::Real(v))) }
+    unsafe { run::<M>(c, F, body) }
 }
 
 /// `fmi2SetInteger`.

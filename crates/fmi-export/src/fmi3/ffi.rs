@@ -625,20 +625,137 @@ macro_rules! typed {
     };
 }
 
-typed!(
-    get_float64,
-    set_float64,
-    fmi3Float64,
-    Real,
-    "Float64",
-    "fmi3GetFloat64",
-    "fmi3SetFloat64",
-    |v| match v {
-        Value::Real(x) => Some(x),
-        _ => None,
-    },
-    Value::Real
-);
+/// `fmi3GetFloat64` (value reference 0 is `time`; without allocating for scalars and
+/// arrays: a master calls it every step).
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn get_float64<M: CoSimModel>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    n_vr: usize,
+    value: *mut fmi3Float64,
+    n_values: usize,
+) -> fmi3Status {
+    const F: &str = "fmi3GetFloat64";
+    let body = |inst: &mut Inst<M>| {
+        if let Err(s) = inst.check_state(F, Op::Get) {
+            return s;
+        }
+        // SAFETY: `vr` holds `n_vr` and `value` `n_values` elements by the caller's contract.
+        let (Some(vrs), Some(out)) = (unsafe { slice(vr, n_vr) }, unsafe {
+            slice_mut(value, n_values)
+        }) else {
+            return inst.reject(&format!(
+                "{F}: NULL valueReferences or values with nValueReferences = {n_vr}, nValues = {n_values}"
+            ));
+        };
+        if let Err(s) = check_float64(inst, F, vrs, n_values) {
+            return s;
+        }
+        let mut pos = 0;
+        for &v in vrs {
+            match scalars_of(&inst.layout, v) {
+                None => {
+                    out[pos] = inst.time;
+                    pos += 1;
+                }
+                Some(r) => {
+                    let n = r.len();
+                    let s = inst.get_reals(F, r, &mut out[pos..pos + n]);
+                    if s != Status::Ok {
+                        return s;
+                    }
+                    pos += n;
+                }
+            }
+        }
+        Status::Ok
+    };
+    // SAFETY: caller's contract.
+    unsafe { run::<M>(c, F, body) }
+}
+
+/// The checks of a Float64 get or set without building the index list: value references
+/// known and Float64, `nValues` their element total.
+fn check_float64<M: CoSimModel>(
+    inst: &mut Inst<M>,
+    func: &str,
+    vrs: &[fmi3ValueReference],
+    n_values: usize,
+) -> Result<(), Status> {
+    let mut total = 0;
+    for &vr in vrs {
+        if vr == TIME_VR {
+            total += 1;
+            continue;
+        }
+        let Some(r) = scalars_of(&inst.layout, vr) else {
+            return Err(inst.reject(&format!("{func}: unknown value reference {vr}")));
+        };
+        let d = &inst.layout.decls[(vr - 1) as usize];
+        if d.kind != VarKind::Real {
+            let msg = format!(
+                "{func}: value reference {vr} ('{}') is a {}, not a Float64",
+                d.name,
+                Fmi3::type_name(d.kind)
+            );
+            return Err(inst.reject(&msg));
+        }
+        total += r.len();
+    }
+    if total != n_values {
+        return Err(inst.reject(&format!(
+            "{func}: nValues = {n_values}, but the {} value references have {total} elements",
+            vrs.len()
+        )));
+    }
+    Ok(())
+}
+
+/// `fmi3SetFloat64` (without allocating for inputs: a master calls it every step).
+///
+/// # Safety
+/// See the module documentation.
+pub unsafe fn set_float64<M: CoSimModel>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    n_vr: usize,
+    value: *const fmi3Float64,
+    n_values: usize,
+) -> fmi3Status {
+    const F: &str = "fmi3SetFloat64";
+    let body = |inst: &mut Inst<M>| {
+        if let Err(s) = inst.check_state(F, Op::Set) {
+            return s;
+        }
+        // SAFETY: `vr` holds `n_vr` and `value` `n_values` elements by the caller's contract.
+        let (Some(vrs), Some(vals)) = (unsafe { slice(vr, n_vr) }, unsafe {
+            slice(value, n_values)
+        }) else {
+            return inst.reject(&format!(
+                "{F}: NULL valueReferences or values with nValueReferences = {n_vr}, nValues = {n_values}"
+            ));
+        };
+        if let Err(s) = check_float64(inst, F, vrs, n_values) {
+            return s;
+        }
+        if vrs.contains(&TIME_VR) {
+            return inst.reject(&format!(
+                "{F}: the independent variable 'time' cannot be set; nothing was set"
+            ));
+        }
+        // A few ranges (one per value reference), checked above.
+        let ranges: Vec<std::ops::Range<u32>> = vrs
+            .iter()
+            .map(|&v| scalars_of(&inst.layout, v).unwrap_or(0..0))
+            .collect();
+        inst.set_reals(F, ranges.iter().flat_map(|r| r.clone()), vals)
+    };
+    // SAFETY: caller's contract.
+    unsafe { run::<M>(c, F, body) }
+}
+
 typed!(
     get_int32,
     set_int32,

@@ -418,6 +418,15 @@ impl Batch {
     }
 }
 
+/// Where a recorded value is taken from.
+#[derive(Debug, Clone, Copy)]
+enum RecordSource {
+    /// The step's exchange read (an output without feedthrough).
+    Exchange(usize),
+    /// A read after the inputs were set.
+    Late(usize),
+}
+
 /// Whether values of `ty` travel as numbers (recorded, connected).
 fn recordable(ty: VarType) -> bool {
     !matches!(ty, VarType::String | VarType::Unsupported(_))
@@ -440,11 +449,20 @@ pub struct Simulation {
     initialized: bool,
     connections: Vec<Connection>,
     starts: Vec<(VarRef, Value)>,
+    /// One read per instance and type per step: the connected outputs, then the recorded
+    /// outputs without feedthrough (their values before the inputs are set are the values
+    /// after).
     exchange_read: Batch,
     exchange_write: Batch,
     exchange_buf: Vec<f64>,
+    /// Number of connections (the first values of `exchange_buf`).
+    n_connections: usize,
     record_labels: Vec<String>,
-    record: Batch,
+    /// Where each recorded value comes from.
+    record_source: Vec<RecordSource>,
+    /// The recorded variables that must be read after the inputs are set.
+    record_late: Batch,
+    record_late_buf: Vec<f64>,
 }
 
 impl fmt::Debug for Simulation {
@@ -500,17 +518,42 @@ impl Simulation {
             instances.push(fmu.instantiate(name, options.clone())?);
         }
 
+        let n_connections = from_slots.len();
+        let mut read_slots = from_slots;
+        let mut late_slots = Vec::new();
+        let record_source = record_slots
+            .into_iter()
+            .map(|s| {
+                let v = &models[s.inst].1.variables;
+                let early = v.iter().any(|x| {
+                    x.value_reference == s.vr
+                        && x.index() == s.elem
+                        && x.causality == Causality::Output
+                        && !x.feedthrough
+                });
+                if early {
+                    read_slots.push(s);
+                    RecordSource::Exchange(read_slots.len() - 1)
+                } else {
+                    late_slots.push(s);
+                    RecordSource::Late(late_slots.len() - 1)
+                }
+            })
+            .collect();
         Ok(Simulation {
             instances,
             steps,
             k: 0,
             initialized: false,
-            exchange_buf: vec![0.0; from_slots.len()],
-            exchange_read: Batch::new(&from_slots),
+            exchange_buf: vec![0.0; read_slots.len()],
+            exchange_read: Batch::new(&read_slots),
             exchange_write: Batch::new(&to_slots),
+            n_connections,
             connections,
             starts,
-            record: Batch::new(&record_slots),
+            record_source,
+            record_late_buf: vec![0.0; late_slots.len()],
+            record_late: Batch::new(&late_slots),
             record_labels,
             config,
         })
@@ -589,18 +632,29 @@ impl Simulation {
         self.exchange()
     }
 
-    /// Read all connected outputs and set the inputs (at the current time).
+    /// Read all connected (and early recorded) outputs and set the inputs (at the current
+    /// time).
     fn exchange(&mut self) -> Result<()> {
         self.exchange_read
             .read(&mut self.instances, &mut self.exchange_buf)?;
-        self.exchange_write
-            .write(&mut self.instances, &self.exchange_buf)
+        self.exchange_write.write(
+            &mut self.instances,
+            &self.exchange_buf[..self.n_connections],
+        )
     }
 
-    /// Values of the recorded variables at the current time.
+    /// Values of the recorded variables at the current time (after the exchange).
     pub fn record_into(&mut self, row: &mut Vec<f64>) -> Result<()> {
         row.resize(self.record_labels.len(), 0.0);
-        self.record.read(&mut self.instances, row)
+        self.record_late
+            .read(&mut self.instances, &mut self.record_late_buf)?;
+        for (r, src) in row.iter_mut().zip(&self.record_source) {
+            *r = match *src {
+                RecordSource::Exchange(p) => self.exchange_buf[p],
+                RecordSource::Late(p) => self.record_late_buf[p],
+            };
+        }
+        Ok(())
     }
 
     /// One communication step: every instance from `t` to `t + h`, then the exchange at
@@ -702,13 +756,15 @@ impl Simulation {
         })
     }
 
-    /// Go back (or forward) to a saved state of this simulation.
+    /// Go back (or forward) to a saved state of this simulation (the inputs are part of
+    /// the FMU states; the outputs are read again).
     pub fn restore_state(&mut self, state: &SimulationState) -> Result<()> {
         for (i, s) in self.instances.iter_mut().zip(&state.states) {
             i.set_state(s)?;
         }
         self.k = state.step;
-        Ok(())
+        self.exchange_read
+            .read(&mut self.instances, &mut self.exchange_buf)
     }
 
     /// Free a saved state.

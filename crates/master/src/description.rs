@@ -123,6 +123,10 @@ pub struct ScalarVariable {
     pub min: Option<f64>,
     pub max: Option<f64>,
     pub unit: Option<String>,
+    /// Whether the value may depend on the inputs at the same instant (direct feedthrough):
+    /// false only for outputs whose `ModelStructure` entry lists no input among their
+    /// dependencies. A master may then read it before setting the inputs.
+    pub feedthrough: bool,
 }
 
 impl ScalarVariable {
@@ -215,8 +219,29 @@ impl ModelDescription {
             can_serialize_fmu_state: flag(&cs.can_serialize_fmu_state),
             has_event_mode: false,
         };
+        let input_index: Vec<bool> = md
+            .model_variables
+            .variables
+            .iter()
+            .map(|v| v.causality() == Causality::Input)
+            .collect();
+        // 1-based ModelVariables index -> whether the output depends on an input.
+        let mut static_outputs = std::collections::HashSet::new();
+        if let Some(outs) = &md.model_structure.outputs {
+            for u in &outs.unknowns {
+                if let Some(deps) = &u.dependencies {
+                    let any_input = deps
+                        .0
+                        .iter()
+                        .any(|&d| input_index.get(d as usize - 1).copied().unwrap_or(true));
+                    if !any_input {
+                        static_outputs.insert(u.index as usize);
+                    }
+                }
+            }
+        }
         let mut variables = Vec::with_capacity(md.model_variables.variables.len());
-        for sv in md.model_variables.variables {
+        for (k, sv) in md.model_variables.variables.into_iter().enumerate() {
             let t = sv.var_type().map_err(desc_err)?;
             let (var_type, start, min, max, unit) = match t {
                 fmi2::VarType::Real => {
@@ -283,6 +308,7 @@ impl ModelDescription {
                 min,
                 max,
                 unit,
+                feedthrough: !static_outputs.contains(&(k + 1)),
             });
         }
         let default_experiment = md.default_experiment.map(|d| DefaultExperiment {
@@ -319,6 +345,25 @@ impl ModelDescription {
             can_serialize_fmu_state: flag(&cs.can_serialize_fmu_state),
             has_event_mode: flag(&cs.has_event_mode),
         };
+        let inputs: std::collections::HashSet<u32> = md
+            .model_variables
+            .variables
+            .iter()
+            .map(|v| v.common())
+            .filter(|c| c.causality == Causality::Input)
+            .map(|c| c.value_reference)
+            .collect();
+        let static_outputs: std::collections::HashSet<u32> = md
+            .model_structure
+            .outputs
+            .iter()
+            .filter(|u| {
+                u.dependencies
+                    .as_ref()
+                    .is_some_and(|d| !d.0.iter().any(|vr| inputs.contains(vr)))
+            })
+            .map(|u| u.value_reference)
+            .collect();
         let mut variables = Vec::new();
         for el in md.scalars().map_err(desc_err)? {
             let v = &md.model_variables.variables[el.variable];
@@ -362,6 +407,7 @@ impl ModelDescription {
                 min,
                 max,
                 unit: v.unit().map(str::to_string),
+                feedthrough: !static_outputs.contains(&c.value_reference),
             });
         }
         let default_experiment = md.default_experiment.map(|d| DefaultExperiment {

@@ -5,11 +5,13 @@
 //! GUID and the FMI 3.0 instantiation token are hashes of it).
 //!
 //! [`common`] holds what both versions share (causality, variability, units, log categories,
-//! default experiment, the xs:double/xs:boolean attribute types).
+//! default experiment, the xs:double/xs:boolean attribute types). [`ssp`] has the SSP 1.0
+//! system structure (`.ssd`) and parameter set (`.ssv`) files.
 
 pub mod common;
 pub mod fmi2;
 pub mod fmi3;
+pub mod ssp;
 
 pub use common::{
     BaseUnit, Category, Causality, DefaultExperiment, Initial, LogCategories, Unit,

@@ -4,6 +4,7 @@
 
 use super::description::{Causality, ModelDescription, ScalarVariable, Value, VarType};
 use super::error::{Error, Result};
+use super::input::InputTable;
 use super::instance::{FmuState, Instance, InstanceOptions, LogSink};
 use super::results::{CsvWriter, Results};
 use super::Fmu;
@@ -118,6 +119,9 @@ pub struct CosimConfig {
     pub connect_by_name: bool,
     /// Variables to record (`A.x`, or a name unique among the FMUs); `None`: all outputs.
     pub record: Option<Vec<String>>,
+    /// Inputs driven from a table (columns named `A.x` or by a unique name), set at every
+    /// communication point; inputs it drives are not connected by name.
+    pub input: Option<InputTable>,
     /// Instance options (logging) applied to every FMU.
     pub logging_on: bool,
     pub log_sink: Option<LogSink>,
@@ -135,6 +139,7 @@ impl CosimConfig {
             connections: Vec::new(),
             connect_by_name: true,
             record: None,
+            input: None,
             logging_on: false,
             log_sink: None,
         }
@@ -443,6 +448,8 @@ pub struct Simulation {
     exchange_read: Batch,
     exchange_write: Batch,
     exchange_buf: Vec<f64>,
+    input_write: Batch,
+    input_buf: Vec<f64>,
     record_labels: Vec<String>,
     record: Batch,
 }
@@ -484,9 +491,17 @@ impl Simulation {
             .collect();
         let resolver = Resolver { models: &models };
         let starts = resolver.start_values(&config.start_values)?;
+        let (driven, input_slots) = resolver.table_inputs(config.input.as_ref())?;
         let mut connections = config.connections.clone();
         if config.connect_by_name {
-            connections.extend(connections_by_name(&models, &config.connections)?);
+            let by_name = connections_by_name(&models, &config.connections)?;
+            connections.extend(by_name.into_iter().filter(|c| !driven.contains(&c.to)));
+        }
+        if let Some(c) = connections.iter().find(|c| driven.contains(&c.to)) {
+            return Err(Error::Config(format!(
+                "input {} is driven by the input file and connected by '{c}': give it one source",
+                c.to
+            )));
         }
         let (from_slots, to_slots) = resolver.connections(&connections)?;
         let (record_labels, record_slots) = resolver.recorded(config.record.as_deref())?;
@@ -508,6 +523,8 @@ impl Simulation {
             exchange_buf: vec![0.0; from_slots.len()],
             exchange_read: Batch::new(&from_slots),
             exchange_write: Batch::new(&to_slots),
+            input_buf: vec![0.0; input_slots.len()],
+            input_write: Batch::new(&input_slots),
             connections,
             starts,
             record: Batch::new(&record_slots),
@@ -589,12 +606,20 @@ impl Simulation {
         self.exchange()
     }
 
-    /// Read all connected outputs and set the inputs (at the current time).
+    /// Read all connected outputs and set the inputs, those of the input table too (at the
+    /// current time).
     fn exchange(&mut self) -> Result<()> {
         self.exchange_read
             .read(&mut self.instances, &mut self.exchange_buf)?;
         self.exchange_write
-            .write(&mut self.instances, &self.exchange_buf)
+            .write(&mut self.instances, &self.exchange_buf)?;
+        if let Some(table) = &self.config.input {
+            let t = self.time_at(self.k);
+            table.values_at(t, &mut self.input_buf);
+            self.input_write
+                .write(&mut self.instances, &self.input_buf)?;
+        }
+        Ok(())
     }
 
     /// Values of the recorded variables at the current time.
@@ -756,6 +781,35 @@ impl Resolver<'_> {
         }
 
         Ok(starts)
+    }
+
+    /// The inputs an input table drives (its columns resolved) and their slots: inputs of a
+    /// numeric type, each once.
+    fn table_inputs(&self, table: Option<&InputTable>) -> Result<(HashSet<VarRef>, Vec<Slot>)> {
+        let mut driven = HashSet::new();
+        let mut slots = Vec::new();
+        for n in table.iter().flat_map(|t| &t.names) {
+            let what = format!("input file column '{n}'");
+            let (slot, r) = self.resolve(n, &what)?;
+            let v = self.models[slot.inst]
+                .1
+                .variable(&r.name)
+                .expect("resolved");
+            if v.causality != Causality::Input {
+                return Err(Error::Config(format!("{what}: {r} is not an input")));
+            }
+            if !recordable(slot.ty) {
+                return Err(Error::Config(format!(
+                    "{what}: {:?} inputs cannot be driven from a table",
+                    slot.ty
+                )));
+            }
+            if !driven.insert(r.clone()) {
+                return Err(Error::Config(format!("{what}: {r} has two columns")));
+            }
+            slots.push(slot);
+        }
+        Ok((driven, slots))
     }
 
     /// The source and target slots of `connections` (output -> input, matching types, one

@@ -79,6 +79,8 @@ pub enum Error {
     },
     /// A bad argument or configuration (unknown variable, bad connection, bad step size...).
     Config(String),
+    /// An SSP package that cannot be run: the message names the element or file.
+    Ssp { path: PathBuf, message: String },
 }
 
 impl Error {
@@ -119,6 +121,7 @@ impl fmt::Display for Error {
                 }
             }
             Error::Config(m) => f.write_str(m),
+            Error::Ssp { path, message } => write!(f, "{}: {message}", path.display()),
         }
     }
 }

@@ -1,6 +1,7 @@
 //! A small FMI 2.0 and 3.0 Co-Simulation master: open `.fmu` archives of either version,
 //! instantiate and drive them through one safe API, couple several FMUs (of mixed versions)
-//! with a fixed-step Jacobi loop and write the results as CSV. Model descriptions are read
+//! with a fixed-step Jacobi loop, drive inputs from a table, run SSP 1.0 packages ([`ssp`])
+//! and write the results as CSV. Model descriptions are read
 //! with the typed schema of `rijke-fmi-schema`, the FMI functions resolved through the one
 //! function table of `rijke-fmi-sys`.
 //!
@@ -19,9 +20,11 @@ pub mod archive;
 pub mod cosim;
 pub mod description;
 pub mod error;
+pub mod input;
 pub mod instance;
 pub mod library;
 pub mod results;
+pub mod ssp;
 
 pub use archive::FmuArchive;
 pub use cosim::{
@@ -33,9 +36,11 @@ pub use description::{
     ScalarVariable, Value, VarType, Variability,
 };
 pub use error::{Error, Result, Status};
+pub use input::InputTable;
 pub use instance::{FmuState, Instance, InstanceOptions, LogRecord, LogSink};
 pub use library::Library;
 pub use results::{CsvWriter, Results};
+pub use ssp::Ssp;
 
 use std::path::Path;
 use std::sync::Arc;

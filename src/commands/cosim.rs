@@ -1,22 +1,29 @@
-//! `rijke cosim`: co-simulate FMI 2.0 / 3.0 Co-Simulation FMUs with a fixed communication
-//! step and Jacobi exchange; results as CSV.
+//! `rijke cosim`: co-simulate FMI 2.0 / 3.0 Co-Simulation FMUs, or the system of an SSP 1.0
+//! package, with a fixed communication step and Jacobi exchange; results as CSV.
 
 use super::args::{positive, stop_after, time};
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use clap::Args;
+use rijke_master::ssp::Experiment;
 use rijke_master::{
-    instance_names, Connection, CosimConfig, Fmu, LogRecord, Progress, Simulation, StartValue,
+    instance_names, Connection, CosimConfig, Fmu, InputTable, LogRecord, Progress, Simulation, Ssp,
+    StartValue,
 };
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 #[derive(Args, Clone, Debug)]
 pub struct CosimArgs {
-    /// The FMUs (FMI 2.0 or 3.0, mixed as needed). Instance names are the model identifiers
-    /// (the file stems where they clash).
-    #[arg(required = true, value_name = "FMU")]
+    /// The FMUs (FMI 2.0 or 3.0, mixed as needed), or one SSP 1.0 package (.ssp). Instance
+    /// names are the model identifiers (the file stems where they clash), or the SSP's
+    /// component names.
+    #[arg(required = true, value_name = "FMU|SSP")]
     pub fmus: Vec<PathBuf>,
+    /// SSP: apply the package's parameter set NAME (an .ssv in it) after the SSD's parameter
+    /// bindings, with its time span.
+    #[arg(long, value_name = "NAME")]
+    pub parameter_set: Option<String>,
     /// Connect an output to an input, 'A.x->B.y' (repeatable; FMI 3.0 array elements as
     /// 'A.p_mic[3]'). Inputs not connected explicitly are connected to the output of the same
     /// name of another FMU.
@@ -29,20 +36,22 @@ pub struct CosimArgs {
     /// variable name is unique).
     #[arg(long, value_name = "A.x=VALUE")]
     pub start: Vec<String>,
-    /// Start time (s).
-    #[arg(
-        long,
-        value_name = "T",
-        default_value = "0",
-        allow_hyphen_values = true
-    )]
-    pub start_time: String,
-    /// Stop time (s); default: the DefaultExperiment of the first FMU that has one.
+    /// Start time (s); default: the SSP's (parameter set, then DefaultExperiment), else 0.
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    pub start_time: Option<String>,
+    /// Stop time (s); default: the SSP's, else the DefaultExperiment of the first FMU that
+    /// has one.
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
     pub stop: Option<String>,
-    /// Communication step size (s); default: the DefaultExperiment of the first FMU that has one.
+    /// Communication step size (s); default: the SSP's, else the DefaultExperiment of the
+    /// first FMU that has one.
     #[arg(long, value_name = "H", allow_hyphen_values = true)]
     pub step: Option<String>,
+    /// Drive inputs from a CSV table (the FMI cross-check's _in.csv): a time column, then one
+    /// column per input ('p_mic[3]' or 'A.p_mic[3]'), set at every communication point (a
+    /// row's values at its time, linear interpolation between rows).
+    #[arg(long, value_name = "FILE.csv")]
+    pub input: Option<PathBuf>,
     /// Output CSV ('-': standard output).
     #[arg(long, value_name = "FILE.csv", default_value = "results.csv")]
     pub out: PathBuf,
@@ -58,29 +67,67 @@ pub struct CosimArgs {
     pub log: bool,
 }
 
-pub fn run(args: &CosimArgs) -> Result<()> {
-    let start_time = time("--start-time", &args.start_time)?;
-    let stop = args
-        .stop
-        .as_deref()
-        .map(|s| stop_after("--stop", s, start_time))
-        .transpose()?;
-    let step = args
-        .step
-        .as_deref()
-        .map(|s| positive("--step", s))
-        .transpose()?;
+/// The instances and the configuration without the options common to both sources.
+type Setup = (Vec<(String, Arc<Fmu>)>, CosimConfig);
+
+/// The SSP given as the only file, if so.
+fn ssp_path(args: &CosimArgs) -> Result<Option<&Path>> {
+    let is_ssp = |p: &PathBuf| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("ssp"));
+    match args.fmus.as_slice() {
+        [p] if is_ssp(p) => Ok(Some(p.as_path())),
+        files if files.iter().any(is_ssp) => {
+            bail!("an SSP package runs alone: give it as the only file (no FMUs beside it)")
+        }
+        _ => Ok(None),
+    }
+}
+
+/// The experiment the options give, each time over `default`'s.
+fn times(args: &CosimArgs, default: Experiment) -> Result<(f64, f64, f64)> {
+    let start = match &args.start_time {
+        Some(s) => time("--start-time", s)?,
+        None => default.start_time.unwrap_or(0.0),
+    };
+    let stop = match &args.stop {
+        Some(s) => stop_after("--stop", s, start)?,
+        None => default
+            .stop_time
+            .context("no --stop given and no DefaultExperiment stopTime (SSP or FMU)")?,
+    };
+    let step = match &args.step {
+        Some(s) => positive("--step", s)?,
+        None => default
+            .step_size
+            .context("no --step given and no DefaultExperiment stepSize (SSP or FMU)")?,
+    };
+    Ok((start, stop, step))
+}
+
+/// The system of an SSP: its components, connections, parameter bindings (and set), times.
+fn from_ssp(args: &CosimArgs, path: &Path) -> Result<Setup> {
+    if !args.connect.is_empty() || args.no_auto_connect {
+        bail!("--connect and --no-auto-connect do not apply to an SSP: its SSD defines the connections");
+    }
+    let ssp = Ssp::open(path)?;
+    let set = args.parameter_set.as_deref();
+    let (start, stop, step) = times(args, ssp.experiment(set)?)?;
+    let mut config = ssp.config(set)?;
+    config.start_time = start;
+    config.stop_time = stop;
+    config.step = step;
+    Ok((ssp.instances(), config))
+}
+
+/// FMU files, connected by --connect and by equal names.
+fn from_fmus(args: &CosimArgs) -> Result<Setup> {
+    if args.parameter_set.is_some() {
+        bail!("--parameter-set applies to an SSP package only");
+    }
     let connections = args
         .connect
         .iter()
         .map(|c| Connection::parse(c).map_err(|e| anyhow::anyhow!("--connect: {e}")))
         .collect::<Result<Vec<_>>>()?;
-    let start_values = args
-        .start
-        .iter()
-        .map(|s| StartValue::parse(s).map_err(|e| anyhow::anyhow!("--start: {e}")))
-        .collect::<Result<Vec<_>>>()?;
-
     let fmus = args
         .fmus
         .iter()
@@ -93,22 +140,35 @@ pub fn run(args: &CosimArgs) -> Result<()> {
         .map(|(p, f)| (p.as_path(), f.description()))
         .collect();
     let names = instance_names(&named);
-    let default = |pick: fn(&rijke_master::DefaultExperiment) -> Option<f64>| {
-        fmus.iter()
-            .find_map(|f| f.description().default_experiment.as_ref().and_then(pick))
-    };
-    let stop = stop
-        .or_else(|| default(|d| d.stop_time))
-        .context("no --stop given and no FMU has a DefaultExperiment stopTime")?;
-    let step = step
-        .or_else(|| default(|d| d.step_size))
-        .context("no --step given and no FMU has a DefaultExperiment stepSize")?;
-
+    let default = fmus
+        .iter()
+        .find_map(|f| f.description().default_experiment)
+        .map(|d| Experiment {
+            start_time: None,
+            stop_time: d.stop_time,
+            step_size: d.step_size,
+        })
+        .unwrap_or_default();
+    let (start, stop, step) = times(args, default)?;
     let mut config = CosimConfig::new(stop, step);
-    config.start_time = start_time;
-    config.start_values = start_values;
+    config.start_time = start;
     config.connections = connections;
     config.connect_by_name = !args.no_auto_connect;
+    Ok((names.into_iter().zip(fmus).collect(), config))
+}
+
+pub fn run(args: &CosimArgs) -> Result<()> {
+    let (instances, mut config) = match ssp_path(args)? {
+        Some(p) => from_ssp(args, p)?,
+        None => from_fmus(args)?,
+    };
+    for s in &args.start {
+        let sv = StartValue::parse(s).map_err(|e| anyhow::anyhow!("--start: {e}"))?;
+        config.start_values.push(sv);
+    }
+    if let Some(p) = &args.input {
+        config.input = Some(InputTable::read_csv(p)?);
+    }
     config.record = (!args.record.is_empty()).then(|| args.record.clone());
     config.logging_on = args.log;
     let steps = config.steps()?;
@@ -139,7 +199,7 @@ pub fn run(args: &CosimArgs) -> Result<()> {
         }
     }));
 
-    let mut sim = Simulation::new(names.into_iter().zip(fmus).collect(), config)?;
+    let mut sim = Simulation::new(instances, config)?;
     for c in sim.connections() {
         eprintln!("connect {c}");
     }

@@ -36,9 +36,17 @@ pub const SYSTEM: &str = "AnnularRijkeLoop";
 /// so that start values read the same both ways.
 pub const PLANT: &str = "AnnularRijke";
 pub const CONTROLLER: &str = "ModalLQG";
-/// Plant outputs declared as connectors without a connection: fmpy's `simulate_ssp` records
-/// connectors only, and the modal pressures show what each controller does.
-const OBSERVED: [&str; 3] = ["p_m5c", "p_m5s", "p_m6c"];
+/// Outputs declared as connectors without a connection, because fmpy's `simulate_ssp`
+/// records connectors only: the plant's modal pressures show what each controller does, the
+/// controller's measured modal pressures what it sampled.
+const OBSERVED: [(&str, &str); 6] = [
+    (PLANT, "p_m5c"),
+    (PLANT, "p_m5s"),
+    (PLANT, "p_m6c"),
+    (CONTROLLER, "y_m5c"),
+    (CONTROLLER, "y_m5s"),
+    (CONTROLLER, "y_m6c"),
+];
 
 /// One of the paper's runs as a parameter set.
 #[derive(Debug, Clone)]
@@ -205,7 +213,7 @@ fn system_description(plant: &Packed, ctrl: &Packed) -> Result<SystemStructureDe
         };
         let mut connectors = Vec::new();
         for v in &md.variables {
-            if !(linked(&v.name) || (name == PLANT && OBSERVED.contains(&v.name.as_str()))) {
+            if !(linked(&v.name) || OBSERVED.contains(&(name, v.name.as_str()))) {
                 continue;
             }
             let kind = match v.causality {

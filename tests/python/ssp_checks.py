@@ -2,10 +2,12 @@
 tests/ssp.rs and tests/cross_check.rs. Each subcommand prints one JSON object with the
 measured figures on its last line and exits non-zero when a check fails.
 
-  validate SSP                        every .ssd/.ssv of the package against the SSP 1.0 XSDs
-                                      (lxml, the schemas in fmpy's wheel), then fmpy's read_ssd
-  simulate SSP SET START STOP OUT     fmpy's simulate_ssp(step_size=1/8192, parameter_set=SET)
-                                      -> OUT.csv (time + every connector, full precision)
+  validate SSP [--expect-invalid]     every .ssd/.ssv of the package against the SSP 1.0 XSDs
+                                      (lxml, the schemas in fmpy's wheel), then fmpy's read_ssd;
+                                      --expect-invalid: succeeds when a file is invalid
+  simulate SSP SET START STOP OUT     fmpy's simulate_ssp(step_size=1/8192, parameter_set=SET,
+                                      the .ssv in the package; '-': none) -> OUT.csv (time + every
+                                      connector, full precision)
   cross_check DIR                     fmpy as an importing tool of DIR's FMUs, as fmpy.cross_check
                                       runs them; writes DIR/results/.../FMPy/<version>/...
 """
@@ -29,7 +31,7 @@ def ok(**figures):
     print(json.dumps(dict(ok=True, **figures)))
 
 
-def validate(ssp):
+def validate(ssp, expect=None):
     from lxml import etree
     import fmpy.ssp
     from fmpy.ssp.ssd import read_ssd, read_ssv
@@ -46,11 +48,19 @@ def validate(ssp):
             if ext not in schemas:
                 continue
             schema = etree.XMLSchema(file=os.path.join(schema_dir, schemas[ext]))
-            valid = schema.validate(etree.fromstring(z.read(name)))
-            files[name] = [str(e) for e in schema.error_log]
+            try:
+                valid = schema.validate(etree.fromstring(z.read(name)))
+                files[name] = [str(e) for e in schema.error_log]
+            except etree.XMLSyntaxError as e:
+                valid, files[name] = False, [str(e)]
             if not valid:
+                if expect == "--expect-invalid":
+                    ok(invalid=name, errors=files[name])
+                    return
                 fail("%s is not valid against %s" % (name, schemas[ext]), errors=files[name])
         names = z.namelist()
+    if expect == "--expect-invalid":
+        fail("every file is valid", validated=sorted(files))
     # fmpy's own reader (it validates the SSD and every bound .ssv again).
     ssd = read_ssd(ssp)
     sys_ = ssd.system
@@ -78,7 +88,8 @@ def simulate(ssp, set_resource, start, stop, out):
     from fmpy.ssp.simulation import simulate_ssp
     from fmpy.ssp.ssd import read_ssv
 
-    ps = read_ssv(ssp, resource=set_resource)
+    # '-': no parameter set (fmpy then runs the FMUs' defaults: it ignores the bindings).
+    ps = None if set_resource == "-" else read_ssv(ssp, resource=set_resource)
     t0 = time.time()
     r = simulate_ssp(ssp, start_time=float(start), stop_time=float(stop), step_size=H,
                      parameter_set=ps)
@@ -86,8 +97,8 @@ def simulate(ssp, set_resource, start, stop, out):
     names = list(r.dtype.names)
     np.savetxt(out, np.column_stack([r[n] for n in names]), delimiter=",",
                header=",".join(names), comments="", fmt="%.17g")
-    ok(rows=len(r), columns=names, seconds=wall, parameter_set=ps.name,
-       parameters=len(ps.parameters))
+    ok(rows=len(r), columns=names, seconds=wall, parameter_set=ps and ps.name,
+       parameters=ps and len(ps.parameters))
 
 
 def cross_check(repo):

@@ -21,6 +21,8 @@ pub(crate) struct Model<'a> {
     pub name: &'a str,
     pub description: &'a ModelDescription,
     connectors: HashMap<&'a str, &'a Connector>,
+    /// Connector names in document order (for messages).
+    order: Vec<&'a str>,
 }
 
 /// The SSP name of an FMU variable's type (the `ssc:` element).
@@ -69,6 +71,7 @@ impl<'a> Models<'a> {
         {
             let md = fmu.description();
             let mut connectors = HashMap::new();
+            let mut order = Vec::new();
             for k in c.connectors.iter().flat_map(|k| &k.connectors) {
                 let what = format!("<ssd:Component name=\"{name}\">: connector {}", k.name);
                 let v = md.variable(&k.name).ok_or_else(|| {
@@ -111,11 +114,13 @@ impl<'a> Models<'a> {
                 if connectors.insert(k.name.as_str(), k).is_some() {
                     return Err(pkg.error(format!("{what} is declared twice")));
                 }
+                order.push(k.name.as_str());
             }
             out.push(Model {
                 name: name.as_str(),
                 description: md,
                 connectors,
+                order,
             });
         }
         Ok(Models { components: out })
@@ -158,11 +163,9 @@ impl<'a> Models<'a> {
                     ))
                 })?;
                 let k = m.connectors.get(connector).ok_or_else(|| {
-                    let mut declared: Vec<&str> = m.connectors.keys().copied().collect();
-                    declared.sort();
                     pkg.error(format!(
                         "{what}: component {e} has no connector {connector} (declared: {})",
-                        declared.join(", ")
+                        m.order.join(", ")
                     ))
                 })?;
                 if k.kind != want {

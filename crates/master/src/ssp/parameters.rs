@@ -24,10 +24,7 @@ pub(crate) fn bindings(
     for e in ssd.system.elements.iter().flat_map(|e| &e.elements) {
         let Element::Component(c) = e else { continue };
         for b in c.parameter_bindings.iter().flat_map(|b| &b.bindings) {
-            let what = format!(
-                "<ssd:Component name=\"{}\">: <ssd:ParameterBinding>",
-                c.name
-            );
+            let what = format!("<ssd:Component name=\"{}\">: {}", c.name, binding_label(b));
             let set = binding_set(pkg, b, &what)?;
             let prefix = format!("{}.{}", c.name, b.prefix.as_deref().unwrap_or(""));
             out.extend(values(pkg, &set, &prefix, models, &what)?);
@@ -35,7 +32,7 @@ pub(crate) fn bindings(
     }
     let sys = &ssd.system;
     for b in sys.parameter_bindings.iter().flat_map(|b| &b.bindings) {
-        let what = format!("<ssd:System name=\"{}\">: <ssd:ParameterBinding>", sys.name);
+        let what = format!("<ssd:System name=\"{}\">: {}", sys.name, binding_label(b));
         let set = binding_set(pkg, b, &what)?;
         let prefix = b.prefix.clone().unwrap_or_default();
         out.extend(values(pkg, &set, &prefix, models, &what)?);
@@ -72,6 +69,14 @@ pub(crate) fn parameter_sets(pkg: &mut Package, models: &Models) -> Result<Vec<P
         });
     }
     Ok(out)
+}
+
+/// `<ssd:ParameterBinding source="..">` (or without the source: inline values).
+fn binding_label(b: &ParameterBinding) -> String {
+    match &b.source {
+        Some(s) => format!("<ssd:ParameterBinding source=\"{s}\">"),
+        None => "<ssd:ParameterBinding> (inline)".to_string(),
+    }
 }
 
 /// The parameter set of a binding: its `.ssv` source or its inline values.
@@ -159,7 +164,7 @@ fn values(
                             v.unit.as_deref().unwrap_or("")
                         )));
                     }
-                    if !set.units.as_ref().is_some_and(|d| d.get(u).is_some()) {
+                    if set.units.as_ref().is_none_or(|d| d.get(u).is_none()) {
                         return Err(pkg.error(format!(
                             "{at}: unit \"{u}\" is not defined in the set's <ssv:Units>"
                         )));

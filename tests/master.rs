@@ -551,3 +551,67 @@ fn cli_runs_and_reports_errors() {
     ]);
     assert!(e.contains("B: fmi2DoStep failed at t = 0.07: "), "{e}");
 }
+
+/// An input table drives `u` at every communication point: a row's value at its time, linear
+/// interpolation between rows (the table here has rows at every other step), so the filter
+/// sees u_k held over [t_k, t_k+1) and y follows y_(k+1) = u_k + (y_k - u_k) exp(-h/tau).
+#[test]
+fn an_input_table_drives_inputs_at_every_communication_point() {
+    let (tau, h, n) = (0.3, 0.01, 100);
+    let u = |t: f64| (7.0 * t).sin();
+    let mut text = String::from("time,\"u\"\n");
+    for k in (0..=n).step_by(2) {
+        let t = k as f64 * h;
+        text += &format!("{t},{}\n", u(t));
+    }
+    let table = rijke_master::InputTable::parse_csv(&text, "in.csv").unwrap();
+    let mut cfg = CosimConfig::new(n as f64 * h, h);
+    cfg.start_values = starts(&[&format!("tau={tau}")]);
+    cfg.input = Some(table.clone());
+    cfg.record = Some(vec!["y".into()]);
+    let res = Simulation::from_files(&[toy_fmu()], cfg)
+        .unwrap()
+        .run_to_results()
+        .unwrap();
+    let y = res.column("y").unwrap();
+    let mut expect = 0.0;
+    let mut uk = [0.0];
+    for k in 0..n {
+        assert!(
+            (y[k] - expect).abs() < 1e-12,
+            "t = {}: {} vs {expect}",
+            res.time[k],
+            y[k]
+        );
+        table.values_at(res.time[k], &mut uk);
+        if k % 2 == 0 {
+            assert_eq!(uk[0], u(res.time[k]));
+        }
+        expect = uk[0] + (expect - uk[0]) * (-h / tau).exp();
+    }
+
+    // An input both in the table and connected is refused, naming it.
+    let dir = tempfile::tempdir().unwrap();
+    let a = toy_copy(dir.path(), "A");
+    let b = toy_copy(dir.path(), "B");
+    let mut cfg = CosimConfig::new(0.1, h);
+    cfg.connections = vec![Connection::parse("A.y->B.u").unwrap()];
+    cfg.input = Some(rijke_master::InputTable::parse_csv("time,B.u\n0,1\n", "in.csv").unwrap());
+    let e = Simulation::from_files(&[&a, &b], cfg)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("input B.u is driven by the input file and connected by 'A.y->B.u'"),
+        "{e}"
+    );
+    // A column that is not an input.
+    let mut cfg = CosimConfig::new(0.1, h);
+    cfg.input = Some(rijke_master::InputTable::parse_csv("time,y\n0,1\n", "in.csv").unwrap());
+    let e = Simulation::from_files(&[toy_fmu()], cfg)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("input file column 'y': toy_lowpass.y is not an input"),
+        "{e}"
+    );
+}

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AnnularRijke" guid="{b6ed908d-38bd-cbb4-b1e3-5a59e1cf296a}" description="Annular Rijke tube (Gelbert et al. 2012): 976-state acoustic network of 12 heated tubes and an annulus, with heat-release saturation and noise" author="rijke project" version="0.1.0" license="MIT" generationTool="rijke-fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AnnularRijke" guid="{9cd20d82-c1a2-0bb5-7ae4-53d33fb780dd}" description="Annular Rijke tube (Gelbert et al. 2012): 976-state acoustic network of 12 heated tubes and an annulus, with heat-release saturation and noise" author="rijke project" version="0.1.0" license="MIT" generationTool="rijke-fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AnnularRijke" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -163,6 +163,297 @@
     </ScalarVariable>
     <ScalarVariable name="substeps" valueReference="41" description="Internal steps per 1/8192 s; the saturation excess is held over one internal step" causality="parameter" variability="fixed">
       <Integer min="1" max="64" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="heat_gain" valueReference="42" description="Heat-release gain g of F(s) = g/(1 + s ct), all tubes (Eq. 10: 0.5)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="10.0" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Lt[1]" valueReference="43" description="Length of tube k: Lt_k = Lt tube_Lt[k] / start(tube_Lt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.01" max="5.0" start="0.29"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Lt[2]" valueReference="44" description="Length of tube k: Lt_k = Lt tube_Lt[k] / start(tube_Lt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.01" max="5.0" start="0.29"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Lt[3]" valueReference="45" description="Length of tube k: Lt_k = Lt tube_Lt[k] / start(tube_Lt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.01" max="5.0" start="0.29"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Lt[4]" valueReference="46" description="Length of tube k: Lt_k = Lt tube_Lt[k] / start(tube_Lt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.01" max="5.0" start="0.29"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Lt[5]" valueReference="47" description="Length of tube k: Lt_k = Lt tube_Lt[k] / start(tube_Lt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.01" max="5.0" start="0.29"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Lt[6]" valueReference="48" description="Length of tube k: Lt_k = Lt tube_Lt[k] / start(tube_Lt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.01" max="5.0" start="0.29"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Lt[7]" valueReference="49" description="Length of tube k: Lt_k = Lt tube_Lt[k] / start(tube_Lt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.01" max="5.0" start="0.29"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Lt[8]" valueReference="50" description="Length of tube k: Lt_k = Lt tube_Lt[k] / start(tube_Lt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.01" max="5.0" start="0.29"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Lt[9]" valueReference="51" description="Length of tube k: Lt_k = Lt tube_Lt[k] / start(tube_Lt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.01" max="5.0" start="0.29"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Lt[10]" valueReference="52" description="Length of tube k: Lt_k = Lt tube_Lt[k] / start(tube_Lt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.01" max="5.0" start="0.29"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Lt[11]" valueReference="53" description="Length of tube k: Lt_k = Lt tube_Lt[k] / start(tube_Lt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.01" max="5.0" start="0.29"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Lt[12]" valueReference="54" description="Length of tube k: Lt_k = Lt tube_Lt[k] / start(tube_Lt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.01" max="5.0" start="0.29"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xg[1]" valueReference="55" description="Grid position in tube k: xg_k = xg tube_xg[k] / start(tube_xg); xm_k &lt; xg_k &lt; Lt_k" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.09"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xg[2]" valueReference="56" description="Grid position in tube k: xg_k = xg tube_xg[k] / start(tube_xg); xm_k &lt; xg_k &lt; Lt_k" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.09"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xg[3]" valueReference="57" description="Grid position in tube k: xg_k = xg tube_xg[k] / start(tube_xg); xm_k &lt; xg_k &lt; Lt_k" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.09"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xg[4]" valueReference="58" description="Grid position in tube k: xg_k = xg tube_xg[k] / start(tube_xg); xm_k &lt; xg_k &lt; Lt_k" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.09"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xg[5]" valueReference="59" description="Grid position in tube k: xg_k = xg tube_xg[k] / start(tube_xg); xm_k &lt; xg_k &lt; Lt_k" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.09"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xg[6]" valueReference="60" description="Grid position in tube k: xg_k = xg tube_xg[k] / start(tube_xg); xm_k &lt; xg_k &lt; Lt_k" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.09"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xg[7]" valueReference="61" description="Grid position in tube k: xg_k = xg tube_xg[k] / start(tube_xg); xm_k &lt; xg_k &lt; Lt_k" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.09"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xg[8]" valueReference="62" description="Grid position in tube k: xg_k = xg tube_xg[k] / start(tube_xg); xm_k &lt; xg_k &lt; Lt_k" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.09"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xg[9]" valueReference="63" description="Grid position in tube k: xg_k = xg tube_xg[k] / start(tube_xg); xm_k &lt; xg_k &lt; Lt_k" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.09"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xg[10]" valueReference="64" description="Grid position in tube k: xg_k = xg tube_xg[k] / start(tube_xg); xm_k &lt; xg_k &lt; Lt_k" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.09"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xg[11]" valueReference="65" description="Grid position in tube k: xg_k = xg tube_xg[k] / start(tube_xg); xm_k &lt; xg_k &lt; Lt_k" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.09"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xg[12]" valueReference="66" description="Grid position in tube k: xg_k = xg tube_xg[k] / start(tube_xg); xm_k &lt; xg_k &lt; Lt_k" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.09"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xm[1]" valueReference="67" description="Microphone position in tube k: xm_k = xm tube_xm[k] / start(tube_xm)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.045"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xm[2]" valueReference="68" description="Microphone position in tube k: xm_k = xm tube_xm[k] / start(tube_xm)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.045"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xm[3]" valueReference="69" description="Microphone position in tube k: xm_k = xm tube_xm[k] / start(tube_xm)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.045"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xm[4]" valueReference="70" description="Microphone position in tube k: xm_k = xm tube_xm[k] / start(tube_xm)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.045"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xm[5]" valueReference="71" description="Microphone position in tube k: xm_k = xm tube_xm[k] / start(tube_xm)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.045"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xm[6]" valueReference="72" description="Microphone position in tube k: xm_k = xm tube_xm[k] / start(tube_xm)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.045"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xm[7]" valueReference="73" description="Microphone position in tube k: xm_k = xm tube_xm[k] / start(tube_xm)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.045"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xm[8]" valueReference="74" description="Microphone position in tube k: xm_k = xm tube_xm[k] / start(tube_xm)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.045"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xm[9]" valueReference="75" description="Microphone position in tube k: xm_k = xm tube_xm[k] / start(tube_xm)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.045"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xm[10]" valueReference="76" description="Microphone position in tube k: xm_k = xm tube_xm[k] / start(tube_xm)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.045"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xm[11]" valueReference="77" description="Microphone position in tube k: xm_k = xm tube_xm[k] / start(tube_xm)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.045"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_xm[12]" valueReference="78" description="Microphone position in tube k: xm_k = xm tube_xm[k] / start(tube_xm)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="5.0" start="0.045"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Rt[1]" valueReference="79" description="Inner radius of tube k: Rt_k = Rt tube_Rt[k] / start(tube_Rt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="0.5" start="0.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Rt[2]" valueReference="80" description="Inner radius of tube k: Rt_k = Rt tube_Rt[k] / start(tube_Rt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="0.5" start="0.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Rt[3]" valueReference="81" description="Inner radius of tube k: Rt_k = Rt tube_Rt[k] / start(tube_Rt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="0.5" start="0.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Rt[4]" valueReference="82" description="Inner radius of tube k: Rt_k = Rt tube_Rt[k] / start(tube_Rt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="0.5" start="0.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Rt[5]" valueReference="83" description="Inner radius of tube k: Rt_k = Rt tube_Rt[k] / start(tube_Rt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="0.5" start="0.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Rt[6]" valueReference="84" description="Inner radius of tube k: Rt_k = Rt tube_Rt[k] / start(tube_Rt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="0.5" start="0.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Rt[7]" valueReference="85" description="Inner radius of tube k: Rt_k = Rt tube_Rt[k] / start(tube_Rt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="0.5" start="0.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Rt[8]" valueReference="86" description="Inner radius of tube k: Rt_k = Rt tube_Rt[k] / start(tube_Rt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="0.5" start="0.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Rt[9]" valueReference="87" description="Inner radius of tube k: Rt_k = Rt tube_Rt[k] / start(tube_Rt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="0.5" start="0.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Rt[10]" valueReference="88" description="Inner radius of tube k: Rt_k = Rt tube_Rt[k] / start(tube_Rt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="0.5" start="0.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Rt[11]" valueReference="89" description="Inner radius of tube k: Rt_k = Rt tube_Rt[k] / start(tube_Rt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="0.5" start="0.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_Rt[12]" valueReference="90" description="Inner radius of tube k: Rt_k = Rt tube_Rt[k] / start(tube_Rt)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="0.5" start="0.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_us[1]" valueReference="91" description="Upstream gas temperature in tube k: T_us tube_T_us[k] / start(tube_T_us)" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="296.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_us[2]" valueReference="92" description="Upstream gas temperature in tube k: T_us tube_T_us[k] / start(tube_T_us)" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="296.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_us[3]" valueReference="93" description="Upstream gas temperature in tube k: T_us tube_T_us[k] / start(tube_T_us)" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="296.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_us[4]" valueReference="94" description="Upstream gas temperature in tube k: T_us tube_T_us[k] / start(tube_T_us)" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="296.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_us[5]" valueReference="95" description="Upstream gas temperature in tube k: T_us tube_T_us[k] / start(tube_T_us)" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="296.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_us[6]" valueReference="96" description="Upstream gas temperature in tube k: T_us tube_T_us[k] / start(tube_T_us)" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="296.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_us[7]" valueReference="97" description="Upstream gas temperature in tube k: T_us tube_T_us[k] / start(tube_T_us)" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="296.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_us[8]" valueReference="98" description="Upstream gas temperature in tube k: T_us tube_T_us[k] / start(tube_T_us)" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="296.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_us[9]" valueReference="99" description="Upstream gas temperature in tube k: T_us tube_T_us[k] / start(tube_T_us)" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="296.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_us[10]" valueReference="100" description="Upstream gas temperature in tube k: T_us tube_T_us[k] / start(tube_T_us)" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="296.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_us[11]" valueReference="101" description="Upstream gas temperature in tube k: T_us tube_T_us[k] / start(tube_T_us)" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="296.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_us[12]" valueReference="102" description="Upstream gas temperature in tube k: T_us tube_T_us[k] / start(tube_T_us)" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="296.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_ds[1]" valueReference="103" description="Downstream gas temperature in tube k (used when hot): T_ds tube_T_ds[k] / start(tube_T_ds); the annulus stays at T_ds" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="374.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_ds[2]" valueReference="104" description="Downstream gas temperature in tube k (used when hot): T_ds tube_T_ds[k] / start(tube_T_ds); the annulus stays at T_ds" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="374.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_ds[3]" valueReference="105" description="Downstream gas temperature in tube k (used when hot): T_ds tube_T_ds[k] / start(tube_T_ds); the annulus stays at T_ds" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="374.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_ds[4]" valueReference="106" description="Downstream gas temperature in tube k (used when hot): T_ds tube_T_ds[k] / start(tube_T_ds); the annulus stays at T_ds" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="374.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_ds[5]" valueReference="107" description="Downstream gas temperature in tube k (used when hot): T_ds tube_T_ds[k] / start(tube_T_ds); the annulus stays at T_ds" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="374.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_ds[6]" valueReference="108" description="Downstream gas temperature in tube k (used when hot): T_ds tube_T_ds[k] / start(tube_T_ds); the annulus stays at T_ds" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="374.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_ds[7]" valueReference="109" description="Downstream gas temperature in tube k (used when hot): T_ds tube_T_ds[k] / start(tube_T_ds); the annulus stays at T_ds" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="374.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_ds[8]" valueReference="110" description="Downstream gas temperature in tube k (used when hot): T_ds tube_T_ds[k] / start(tube_T_ds); the annulus stays at T_ds" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="374.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_ds[9]" valueReference="111" description="Downstream gas temperature in tube k (used when hot): T_ds tube_T_ds[k] / start(tube_T_ds); the annulus stays at T_ds" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="374.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_ds[10]" valueReference="112" description="Downstream gas temperature in tube k (used when hot): T_ds tube_T_ds[k] / start(tube_T_ds); the annulus stays at T_ds" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="374.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_ds[11]" valueReference="113" description="Downstream gas temperature in tube k (used when hot): T_ds tube_T_ds[k] / start(tube_T_ds); the annulus stays at T_ds" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="374.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_T_ds[12]" valueReference="114" description="Downstream gas temperature in tube k (used when hot): T_ds tube_T_ds[k] / start(tube_T_ds); the annulus stays at T_ds" causality="parameter" variability="fixed">
+      <Real unit="K" min="100.0" max="2000.0" start="374.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_ct[1]" valueReference="115" description="Heat-release time constant of grid k: ct tube_ct[k] / start(tube_ct)" causality="parameter" variability="fixed">
+      <Real unit="s" min="1e-6" max="1.0" start="0.00029"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_ct[2]" valueReference="116" description="Heat-release time constant of grid k: ct tube_ct[k] / start(tube_ct)" causality="parameter" variability="fixed">
+      <Real unit="s" min="1e-6" max="1.0" start="0.00029"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_ct[3]" valueReference="117" description="Heat-release time constant of grid k: ct tube_ct[k] / start(tube_ct)" causality="parameter" variability="fixed">
+      <Real unit="s" min="1e-6" max="1.0" start="0.00029"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_ct[4]" valueReference="118" description="Heat-release time constant of grid k: ct tube_ct[k] / start(tube_ct)" causality="parameter" variability="fixed">
+      <Real unit="s" min="1e-6" max="1.0" start="0.00029"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_ct[5]" valueReference="119" description="Heat-release time constant of grid k: ct tube_ct[k] / start(tube_ct)" causality="parameter" variability="fixed">
+      <Real unit="s" min="1e-6" max="1.0" start="0.00029"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_ct[6]" valueReference="120" description="Heat-release time constant of grid k: ct tube_ct[k] / start(tube_ct)" causality="parameter" variability="fixed">
+      <Real unit="s" min="1e-6" max="1.0" start="0.00029"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_ct[7]" valueReference="121" description="Heat-release time constant of grid k: ct tube_ct[k] / start(tube_ct)" causality="parameter" variability="fixed">
+      <Real unit="s" min="1e-6" max="1.0" start="0.00029"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_ct[8]" valueReference="122" description="Heat-release time constant of grid k: ct tube_ct[k] / start(tube_ct)" causality="parameter" variability="fixed">
+      <Real unit="s" min="1e-6" max="1.0" start="0.00029"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_ct[9]" valueReference="123" description="Heat-release time constant of grid k: ct tube_ct[k] / start(tube_ct)" causality="parameter" variability="fixed">
+      <Real unit="s" min="1e-6" max="1.0" start="0.00029"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_ct[10]" valueReference="124" description="Heat-release time constant of grid k: ct tube_ct[k] / start(tube_ct)" causality="parameter" variability="fixed">
+      <Real unit="s" min="1e-6" max="1.0" start="0.00029"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_ct[11]" valueReference="125" description="Heat-release time constant of grid k: ct tube_ct[k] / start(tube_ct)" causality="parameter" variability="fixed">
+      <Real unit="s" min="1e-6" max="1.0" start="0.00029"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_ct[12]" valueReference="126" description="Heat-release time constant of grid k: ct tube_ct[k] / start(tube_ct)" causality="parameter" variability="fixed">
+      <Real unit="s" min="1e-6" max="1.0" start="0.00029"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_heat_gain[1]" valueReference="127" description="Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="10.0" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_heat_gain[2]" valueReference="128" description="Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="10.0" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_heat_gain[3]" valueReference="129" description="Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="10.0" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_heat_gain[4]" valueReference="130" description="Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="10.0" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_heat_gain[5]" valueReference="131" description="Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="10.0" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_heat_gain[6]" valueReference="132" description="Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="10.0" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_heat_gain[7]" valueReference="133" description="Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="10.0" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_heat_gain[8]" valueReference="134" description="Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="10.0" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_heat_gain[9]" valueReference="135" description="Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="10.0" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_heat_gain[10]" valueReference="136" description="Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="10.0" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_heat_gain[11]" valueReference="137" description="Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="10.0" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_heat_gain[12]" valueReference="138" description="Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="10.0" start="0.5"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

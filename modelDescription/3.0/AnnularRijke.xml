@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="AnnularRijke" instantiationToken="{2d2e7fc2-6a1b-a648-7bcd-c3a252120d39}" description="Annular Rijke tube (Gelbert et al. 2012): 976-state acoustic network of 12 heated tubes and an annulus, with heat-release saturation and noise" author="rijke project" version="0.1.0" license="MIT" generationTool="rijke-fmi-export 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="AnnularRijke" instantiationToken="{a3da04f9-57a0-c405-3da3-abc751c7d5ef}" description="Annular Rijke tube (Gelbert et al. 2012): 976-state acoustic network of 12 heated tubes and an annulus, with heat-release saturation and noise" author="rijke project" version="0.1.0" license="MIT" generationTool="rijke-fmi-export 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="AnnularRijke" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" canHandleVariableCommunicationStepSize="true"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -69,6 +69,31 @@
     <Float64 name="xsp" valueReference="24" description="Speaker axial position downstream of the annulus' upstream wall; xsp &lt;= La" causality="parameter" variability="fixed" unit="m" min="0.0" max="10.0" start="0.04"/>
     <Float64 name="K_speaker" valueReference="25" description="Speaker gain K of G(s) = K (s/(s + 2 pi 200))^2 exp(-0.6 ms s)" causality="parameter" variability="fixed" unit="m/(s.V)" min="0.001" max="1000000.0" start="400.0"/>
     <Int32 name="substeps" valueReference="26" description="Internal steps per 1/8192 s; the saturation excess is held over one internal step" causality="parameter" variability="fixed" min="1" max="64" start="1"/>
+    <Float64 name="heat_gain" valueReference="27" description="Heat-release gain g of F(s) = g/(1 + s ct), all tubes (Eq. 10: 0.5)" causality="parameter" variability="fixed" unit="1" min="0.0" max="10.0" start="0.5"/>
+    <Float64 name="tube_Lt" valueReference="28" description="Length of tube k: Lt_k = Lt tube_Lt[k] / start(tube_Lt)" causality="parameter" variability="fixed" unit="m" min="0.01" max="5.0" start="0.29 0.29 0.29 0.29 0.29 0.29 0.29 0.29 0.29 0.29 0.29 0.29">
+      <Dimension start="12"/>
+    </Float64>
+    <Float64 name="tube_xg" valueReference="29" description="Grid position in tube k: xg_k = xg tube_xg[k] / start(tube_xg); xm_k &lt; xg_k &lt; Lt_k" causality="parameter" variability="fixed" unit="m" min="0.001" max="5.0" start="0.09 0.09 0.09 0.09 0.09 0.09 0.09 0.09 0.09 0.09 0.09 0.09">
+      <Dimension start="12"/>
+    </Float64>
+    <Float64 name="tube_xm" valueReference="30" description="Microphone position in tube k: xm_k = xm tube_xm[k] / start(tube_xm)" causality="parameter" variability="fixed" unit="m" min="0.001" max="5.0" start="0.045 0.045 0.045 0.045 0.045 0.045 0.045 0.045 0.045 0.045 0.045 0.045">
+      <Dimension start="12"/>
+    </Float64>
+    <Float64 name="tube_Rt" valueReference="31" description="Inner radius of tube k: Rt_k = Rt tube_Rt[k] / start(tube_Rt)" causality="parameter" variability="fixed" unit="m" min="0.001" max="0.5" start="0.03 0.03 0.03 0.03 0.03 0.03 0.03 0.03 0.03 0.03 0.03 0.03">
+      <Dimension start="12"/>
+    </Float64>
+    <Float64 name="tube_T_us" valueReference="32" description="Upstream gas temperature in tube k: T_us tube_T_us[k] / start(tube_T_us)" causality="parameter" variability="fixed" unit="K" min="100.0" max="2000.0" start="296.0 296.0 296.0 296.0 296.0 296.0 296.0 296.0 296.0 296.0 296.0 296.0">
+      <Dimension start="12"/>
+    </Float64>
+    <Float64 name="tube_T_ds" valueReference="33" description="Downstream gas temperature in tube k (used when hot): T_ds tube_T_ds[k] / start(tube_T_ds); the annulus stays at T_ds" causality="parameter" variability="fixed" unit="K" min="100.0" max="2000.0" start="374.0 374.0 374.0 374.0 374.0 374.0 374.0 374.0 374.0 374.0 374.0 374.0">
+      <Dimension start="12"/>
+    </Float64>
+    <Float64 name="tube_ct" valueReference="34" description="Heat-release time constant of grid k: ct tube_ct[k] / start(tube_ct)" causality="parameter" variability="fixed" unit="s" min="1e-6" max="1.0" start="0.00029 0.00029 0.00029 0.00029 0.00029 0.00029 0.00029 0.00029 0.00029 0.00029 0.00029 0.00029">
+      <Dimension start="12"/>
+    </Float64>
+    <Float64 name="tube_heat_gain" valueReference="35" description="Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" causality="parameter" variability="fixed" unit="1" min="0.0" max="10.0" start="0.5 0.5 0.5 0.5 0.5 0.5 0.5 0.5 0.5 0.5 0.5 0.5">
+      <Dimension start="12"/>
+    </Float64>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="2" dependencies=""/>

@@ -5,7 +5,7 @@ use rijke_fmi_export::{
     units, CoSimModel, Context, DefaultExperiment, ModelInfo, StepResult, UnitDef,
 };
 use rijke_model::plant::{Plant, PlantConfig, PlantState};
-use rijke_model::rig::params::{Annulus, Speakers, Tube};
+use rijke_model::rig::params::{Annulus, Speakers, Tube, N_TUBES};
 use rijke_model::rig::RigParams;
 
 fn tube() -> Tube {
@@ -76,7 +76,154 @@ rijke_fmi_export::variables! {
             description: "Speaker gain K of G(s) = K (s/(s + 2 pi 200))^2 exp(-0.6 ms s)" },
         substeps: Integer { causality: parameter, start: plant().substeps as i32, min: 1, max: 64,
             description: "Internal steps per 1/8192 s; the saturation excess is held over one internal step" },
+        heat_gain: Real { causality: parameter, unit: "1", start: tube().heat_gain, min: 0.0, max: 10.0,
+            description: "Heat-release gain g of F(s) = g/(1 + s ct), all tubes (Eq. 10: 0.5)" },
+        tube_Lt: [Real; 12] { causality: parameter, unit: "m", start: tube().lt, min: 0.01, max: 5.0,
+            description: "Length of tube k: Lt_k = Lt tube_Lt[k] / start(tube_Lt)" },
+        tube_xg: [Real; 12] { causality: parameter, unit: "m", start: tube().xg, min: 0.001, max: 5.0,
+            description: "Grid position in tube k: xg_k = xg tube_xg[k] / start(tube_xg); xm_k < xg_k < Lt_k" },
+        tube_xm: [Real; 12] { causality: parameter, unit: "m", start: tube().xm, min: 0.001, max: 5.0,
+            description: "Microphone position in tube k: xm_k = xm tube_xm[k] / start(tube_xm)" },
+        tube_Rt: [Real; 12] { causality: parameter, unit: "m", start: tube().rt, min: 0.001, max: 0.5,
+            description: "Inner radius of tube k: Rt_k = Rt tube_Rt[k] / start(tube_Rt)" },
+        tube_T_us: [Real; 12] { causality: parameter, unit: "K", start: tube().t_us, min: 100.0, max: 2000.0,
+            description: "Upstream gas temperature in tube k: T_us tube_T_us[k] / start(tube_T_us)" },
+        tube_T_ds: [Real; 12] { causality: parameter, unit: "K", start: tube().t_ds, min: 100.0, max: 2000.0,
+            description: "Downstream gas temperature in tube k (used when hot): T_ds tube_T_ds[k] / start(tube_T_ds); the annulus stays at T_ds" },
+        tube_ct: [Real; 12] { causality: parameter, unit: "s", start: tube().ct, min: 1e-6, max: 1.0,
+            description: "Heat-release time constant of grid k: ct tube_ct[k] / start(tube_ct)" },
+        tube_heat_gain: [Real; 12] { causality: parameter, unit: "1", start: tube().heat_gain, min: 0.0, max: 10.0,
+            description: "Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" },
     }
+}
+
+/// One per-tube quantity: the all-tube variable, the per-tube array and the nominal value.
+/// Tube k's value is `per_tube[k] * (all / nominal)`, so the per-tube arrays (defaults: the
+/// nominal values) and the all-tube parameters combine: either alone gives its own values,
+/// both scale.
+struct PerTube<'a> {
+    all_name: &'static str,
+    all: f64,
+    per_tube: &'a [f64; N_TUBES],
+    nominal: f64,
+}
+
+impl PerTube<'_> {
+    fn value(&self, k: usize) -> f64 {
+        // The all-tube factor first: exactly 1 at its default, so tube values are exact.
+        self.per_tube[k] * (self.all / self.nominal)
+    }
+    /// Whether tube k takes the all-tube value (its per-tube entry is the nominal one).
+    fn is_nominal(&self, k: usize) -> bool {
+        self.per_tube[k] == self.nominal
+    }
+    /// How tube k's value came about, for messages.
+    fn origin(&self, k: usize) -> String {
+        if self.is_nominal(k) {
+            format!("'{}' = {}", self.all_name, self.all)
+        } else {
+            format!(
+                "'{}' = {} x 'tube_{}[{}]' = {} / {}",
+                self.all_name,
+                self.all,
+                self.all_name,
+                k + 1,
+                self.per_tube[k],
+                self.nominal
+            )
+        }
+    }
+}
+
+/// The per-tube quantities in the order of `Tube`'s fields.
+fn per_tube(v: &PlantVars) -> [PerTube<'_>; 8] {
+    let n = tube();
+    let q = |all_name, all, per_tube, nominal| PerTube {
+        all_name,
+        all,
+        per_tube,
+        nominal,
+    };
+    [
+        q("Lt", v.Lt, &v.tube_Lt, n.lt),
+        q("xg", v.xg, &v.tube_xg, n.xg),
+        q("xm", v.xm, &v.tube_xm, n.xm),
+        q("Rt", v.Rt, &v.tube_Rt, n.rt),
+        q("T_us", v.T_us, &v.tube_T_us, n.t_us),
+        q("T_ds", v.T_ds, &v.tube_T_ds, n.t_ds),
+        q("ct", v.ct, &v.tube_ct, n.ct),
+        q("heat_gain", v.heat_gain, &v.tube_heat_gain, n.heat_gain),
+    ]
+}
+
+/// Tube k of the rig the variables describe.
+fn tube_of(v: &PlantVars, k: usize) -> Tube {
+    let [lt, xg, xm, rt, t_us, t_ds, ct, heat_gain] = per_tube(v).map(|q| q.value(k));
+    Tube {
+        lt,
+        xg,
+        xm,
+        rt,
+        t_us,
+        t_ds: if v.hot { t_ds } else { t_us },
+        ct,
+        heat_gain,
+    }
+}
+
+/// Checks that `small < large` in every tube, naming the tube and the variables.
+fn check_order(v: &PlantVars, small: usize, large: usize) -> Result<(), String> {
+    let q = per_tube(v);
+    let (a, b) = (&q[small], &q[large]);
+    for k in 0..N_TUBES {
+        if a.value(k) < b.value(k) {
+            continue;
+        }
+        return Err(if a.is_nominal(k) && b.is_nominal(k) {
+            format!(
+                "variable '{}' = {} must be smaller than '{}' = {} (valid range below {})",
+                a.all_name, a.all, b.all_name, b.all, b.all_name
+            )
+        } else {
+            format!(
+                "tube {}: {} = {} m ({}) must be smaller than {} = {} m ({})",
+                k + 1,
+                a.all_name,
+                a.value(k),
+                a.origin(k),
+                b.all_name,
+                b.value(k),
+                b.origin(k)
+            )
+        });
+    }
+    Ok(())
+}
+
+/// Checks each tube's effective values against the ranges of their variables.
+fn check_ranges(v: &PlantVars) -> Result<(), String> {
+    let decls = <PlantVars as rijke_fmi_export::Variables>::declarations();
+    for q in per_tube(v) {
+        let Some(d) = decls.iter().find(|d| d.name == q.all_name) else {
+            continue;
+        };
+        let (lo, hi) = (
+            d.min.unwrap_or(f64::NEG_INFINITY),
+            d.max.unwrap_or(f64::INFINITY),
+        );
+        for k in 0..N_TUBES {
+            let x = q.value(k);
+            if !(x >= lo && x <= hi) {
+                return Err(format!(
+                    "tube {}: {} = {x} ({}) is outside [{lo}, {hi}]",
+                    k + 1,
+                    q.all_name,
+                    q.origin(k)
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Builds the plant configuration from the variables.
@@ -84,13 +231,9 @@ pub fn config(v: &PlantVars) -> PlantConfig {
     let mut rig = RigParams::hot();
     let t_ds = if v.hot { v.T_ds } else { v.T_us };
     rig.set_temperatures(v.T_us, t_ds);
-    rig.for_each_tube(|t| {
-        t.ct = v.ct;
-        t.lt = v.Lt;
-        t.xg = v.xg;
-        t.xm = v.xm;
-        t.rt = v.Rt;
-    });
+    for (k, t) in rig.tubes.iter_mut().enumerate() {
+        *t = tube_of(v, k);
+    }
     rig.annulus.alpha = v.alpha;
     rig.annulus.la = v.La;
     rig.annulus.r_outer = v.R_outer;
@@ -163,18 +306,10 @@ impl CoSimModel for AnnularRijke {
     }
 
     fn validate(v: &PlantVars) -> Result<(), String> {
-        if v.xm >= v.xg {
-            return Err(format!(
-                "variable 'xm' = {} must be smaller than 'xg' = {} (valid range [0.001, xg))",
-                v.xm, v.xg
-            ));
-        }
-        if v.xg >= v.Lt {
-            return Err(format!(
-                "variable 'xg' = {} must be smaller than 'Lt' = {} (valid range (xm, Lt))",
-                v.xg, v.Lt
-            ));
-        }
+        // Tube fields: Lt 0, xg 1, xm 2.
+        check_order(v, 2, 1)?;
+        check_order(v, 1, 0)?;
+        check_ranges(v)?;
         if v.R_inner >= v.R_outer {
             return Err(format!(
                 "variable 'R_inner' = {} must be smaller than 'R_outer' = {} (valid range [0.001, R_outer))",
@@ -307,7 +442,14 @@ start). All zero: start from rest.</li>
 <ul>
 <li>Parameters are fixed (set before initialization); geometry requires xm &lt; xg &lt; Lt,
 R_inner &lt; R_outer, xsp &lt;= La.</li>
-<li>The rig is symmetric in this FMU (one value per parameter for all tubes).</li>
+<li>Per-tube parameters <code>tube_Lt</code>, <code>tube_xg</code>, <code>tube_xm</code>,
+<code>tube_Rt</code>, <code>tube_T_us</code>, <code>tube_T_ds</code>, <code>tube_ct</code>,
+<code>tube_heat_gain</code> (12 values each, defaults the nominal tube) make an asymmetric rig. Tube
+k's value is the all-tube parameter times <code>tube_Q[k]</code> divided by its default: set either
+alone to get its values, both to scale. Each tube must satisfy xm &lt; xg &lt; Lt and the all-tube
+variable's range; a violation is refused at ExitInitializationMode, naming the tube and the
+variables. The annulus stays at <code>T_ds</code>. An asymmetric rig couples the tube patterns:
+it is still propagated exactly (one coupled unit), at a higher cost per step.</li>
 <li>Without control the model has two stable limit cycles (cos m = 6 alone, or a spinning m = 5
 pair); the paper's experiment shows both mixed, which this model has no coupling to produce.</li>
 </ul>

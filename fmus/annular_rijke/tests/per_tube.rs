@@ -1,0 +1,270 @@
+//! Per-tube parameters of the AnnularRijke FMU through its C ABI: the documented rule (tube
+//! k's value = all-tube parameter x `tube_Q[k]` / default), FMI 2.0 scalars `tube_Q[k]` and
+//! FMI 3.0 arrays `tube_Q` giving the library's plant of the same rig bit for bit, and the
+//! per-tube checks at ExitInitializationMode naming the tube and the variables.
+#![cfg(all(target_os = "linux", target_arch = "x86_64"))]
+
+use rijke_fmi_export::{Layout, Variables};
+use rijke_fmi_test_support::build::own_so;
+use rijke_fmi_test_support::{fmi2, fmi3};
+use rijke_fmu_models::plant::{AnnularRijke, PlantVars};
+use rijke_model::plant::{Plant, PlantConfig};
+use rijke_model::rig::params::Tube;
+use rijke_model::rig::RigParams;
+use std::sync::OnceLock;
+
+const H: f64 = 1.0 / 8192.0;
+const STEPS: usize = 64;
+
+fn layout() -> &'static Layout {
+    static L: OnceLock<Layout> = OnceLock::new();
+    L.get_or_init(|| Layout::new(PlantVars::declarations()))
+}
+
+fn so() -> std::path::PathBuf {
+    own_so(env!("CARGO_PKG_NAME"), "AnnularRijke")
+}
+
+fn fmu2() -> fmi2::Fmu {
+    fmi2::Fmu::new(
+        fmi2::api_of(&so()),
+        &rijke_fmi_export::fmi2::guid::<AnnularRijke>(),
+        None,
+    )
+}
+
+fn fmu3() -> fmi3::Fmu {
+    fmi3::Fmu::new(
+        fmi3::api_of(&so()),
+        &rijke_fmi_export::fmi3::instantiation_token::<AnnularRijke>(),
+        None,
+        layout(),
+    )
+}
+
+fn input(k: usize) -> [f64; 6] {
+    std::array::from_fn(|j| 0.05 * ((k * (j + 1)) as f64 * 0.37).sin())
+}
+
+/// A general asymmetry: every tube different in heat gain, two tubes in length and grid
+/// position, one in temperature; and an all-tube length that scales every tube.
+struct Case {
+    all_lt: f64,
+    heat_gain: [f64; 12],
+    lt: [f64; 12],
+    xg: [f64; 12],
+    t_ds: [f64; 12],
+}
+
+fn case() -> Case {
+    let n = Tube::default();
+    let mut c = Case {
+        all_lt: 0.295,
+        heat_gain: std::array::from_fn(|k| n.heat_gain * (1.0 + 0.01 * ((k as f64) * 1.3).sin())),
+        lt: [n.lt; 12],
+        xg: [n.xg; 12],
+        t_ds: [n.t_ds; 12],
+    };
+    c.lt[2] = 0.287;
+    c.xg[7] = 0.0885;
+    c.t_ds[10] = 380.0;
+    c
+}
+
+/// The rig by the documented rule, written out independently of the FMU's code.
+fn library_rig(c: &Case) -> RigParams {
+    let n = Tube::default();
+    let mut rig = RigParams::hot();
+    for (k, t) in rig.tubes.iter_mut().enumerate() {
+        t.heat_gain = c.heat_gain[k];
+        t.lt = c.lt[k] * (c.all_lt / n.lt);
+        t.xg = c.xg[k];
+        t.t_ds = c.t_ds[k];
+    }
+    rig
+}
+
+fn library_run(c: &Case) -> Vec<u64> {
+    let mut p = Plant::new(PlantConfig {
+        rig: library_rig(c),
+        ..PlantConfig::default()
+    })
+    .unwrap();
+    let mut bits = Vec::new();
+    for k in 0..STEPS {
+        p.step(&input(k), H).unwrap();
+        bits.extend(p.p_mic().iter().map(|x| x.to_bits()));
+    }
+    bits
+}
+
+fn vr2(name: &str) -> u32 {
+    fmi2::vr_in(layout(), name)
+}
+
+fn elements(name: &str) -> Vec<u32> {
+    (1..=12).map(|k| vr2(&format!("{name}[{k}]"))).collect()
+}
+
+#[test]
+fn fmi2_per_tube_scalars_give_the_library_plant() {
+    let c = case();
+    let f = fmu2();
+    assert_eq!(f.setup(0.0, None), fmi2::OK);
+    assert_eq!(f.enter(), fmi2::OK);
+    assert_eq!(f.set_real(&[vr2("Lt")], &[c.all_lt]), fmi2::OK);
+    for (name, vals) in [
+        ("tube_heat_gain", &c.heat_gain),
+        ("tube_Lt", &c.lt),
+        ("tube_xg", &c.xg),
+        ("tube_T_ds", &c.t_ds),
+    ] {
+        assert_eq!(f.set_real(&elements(name), vals), fmi2::OK, "{name}");
+    }
+    assert_eq!(f.exit(), fmi2::OK, "{}", f.rec.dump());
+    let v_act: Vec<u32> = (1..=6).map(|j| vr2(&format!("v_act[{j}]"))).collect();
+    let p_mic = elements("p_mic");
+    let mut bits = Vec::new();
+    for k in 0..STEPS {
+        assert_eq!(f.set_real(&v_act, &input(k)), fmi2::OK);
+        assert_eq!(f.step(k as f64 * H, H), fmi2::OK, "{}", f.rec.dump());
+        bits.extend(f.get_real(&p_mic).unwrap().iter().map(|x| x.to_bits()));
+    }
+    assert_eq!(bits, library_run(&c), "FMI 2.0 face vs library");
+}
+
+#[test]
+fn fmi3_per_tube_arrays_give_the_library_plant() {
+    let c = case();
+    let f = fmu3();
+    assert_eq!(f.enter(), fmi3::OK);
+    assert_eq!(f.set_f64(&[f.vr("Lt")], &[c.all_lt]), fmi3::OK);
+    // One array value reference per quantity, 12 values each.
+    let vrs = [
+        f.vr("tube_heat_gain"),
+        f.vr("tube_Lt"),
+        f.vr("tube_xg"),
+        f.vr("tube_T_ds"),
+    ];
+    let vals: Vec<f64> = [c.heat_gain, c.lt, c.xg, c.t_ds].concat();
+    assert_eq!(f.set_f64(&vrs, &vals), fmi3::OK, "{}", f.rec.dump());
+    assert_eq!(f.get_f64(&[f.vr("tube_xg")]).unwrap(), c.xg.to_vec());
+    assert_eq!(f.exit(), fmi3::OK, "{}", f.rec.dump());
+    let (v_act, p_mic) = (f.vr("v_act"), f.vr("p_mic"));
+    let mut bits = Vec::new();
+    for k in 0..STEPS {
+        assert_eq!(f.set_f64(&[v_act], &input(k)), fmi3::OK);
+        assert_eq!(f.step(k as f64 * H, H), fmi3::OK, "{}", f.rec.dump());
+        bits.extend(f.get_f64(&[p_mic]).unwrap().iter().map(|x| x.to_bits()));
+    }
+    assert_eq!(bits, library_run(&c), "FMI 3.0 face vs library");
+}
+
+/// A tube whose own values break xm < xg < Lt or leave an all-tube variable's range is
+/// refused at ExitInitializationMode with a message naming the tube and the variables; the
+/// instance stays in Initialization Mode (FMI 2.0) and runs once the value is fixed.
+#[test]
+fn fmi2_per_tube_checks_name_the_tube() {
+    // (variable, value, all-tube value set first, what the message must say)
+    let cases: [(&str, f64, Option<(&str, f64)>, &[&str]); 5] = [
+        (
+            "tube_xm[5]",
+            0.095,
+            None,
+            &[
+                "tube 5",
+                "'tube_xm[5]' = 0.095",
+                "must be smaller than xg = 0.09",
+            ],
+        ),
+        (
+            "tube_xg[9]",
+            0.3,
+            None,
+            &[
+                "tube 9",
+                "'tube_xg[9]' = 0.3",
+                "must be smaller than Lt = 0.29",
+            ],
+        ),
+        (
+            "tube_Lt[2]",
+            0.08,
+            None,
+            &["tube 2", "xg = 0.09", "Lt = 0.08", "'tube_Lt[2]' = 0.08"],
+        ),
+        (
+            "tube_heat_gain[12]",
+            10.0,
+            Some(("heat_gain", 1.0)),
+            &[
+                "tube 12",
+                "heat_gain = 20",
+                "outside [0, 10]",
+                "'heat_gain' = 1 x",
+            ],
+        ),
+        (
+            "tube_T_us[1]",
+            100.0,
+            Some(("T_us", 200.0)),
+            &[
+                "tube 1",
+                "T_us = 67.5",
+                "outside [100, 2000]",
+                "'tube_T_us[1]' = 100",
+            ],
+        ),
+    ];
+    let f = fmu2();
+    for (name, x, all, needles) in cases {
+        assert_eq!(f.reset(), fmi2::OK);
+        assert_eq!(f.setup(0.0, None), fmi2::OK);
+        assert_eq!(f.enter(), fmi2::OK);
+        let restore = all.map(|(a, y)| {
+            let v = vr2(a);
+            let before = f.get_real(&[v]).unwrap()[0];
+            assert_eq!(f.set_real(&[v], &[y]), fmi2::OK);
+            (v, before)
+        });
+        let v = vr2(name);
+        let good = f.get_real(&[v]).unwrap()[0];
+        assert_eq!(
+            f.set_real(&[v], &[x]),
+            fmi2::OK,
+            "{name} is in its own range"
+        );
+        f.rec.clear();
+        assert_eq!(f.exit(), fmi2::ERROR, "{name} = {x} must be refused");
+        let log = f.rec.dump();
+        for n in needles {
+            assert!(log.contains(n), "{name} = {x}: '{n}' missing in {log}");
+        }
+        assert_eq!(f.set_real(&[v], &[good]), fmi2::OK);
+        if let Some((a, before)) = restore {
+            assert_eq!(f.set_real(&[a], &[before]), fmi2::OK);
+        }
+        assert_eq!(f.exit(), fmi2::OK, "{name} fixed: {}", f.rec.dump());
+        assert_eq!(f.step(0.0, H), fmi2::OK);
+    }
+}
+
+/// The FMI 3.0 face refuses the same tube (as an array element) and recovers by Reset.
+#[test]
+fn fmi3_per_tube_checks_name_the_tube() {
+    let f = fmu3();
+    let n = Tube::default();
+    let mut xm = [n.xm; 12];
+    xm[3] = 0.1;
+    assert_eq!(f.enter(), fmi3::OK);
+    assert_eq!(f.set_f64(&[f.vr("tube_xm")], &xm), fmi3::OK);
+    f.rec.clear();
+    assert_eq!(f.exit(), fmi3::ERROR);
+    let log = f.rec.dump();
+    for n in ["tube 4", "'tube_xm[4]' = 0.1", "xg = 0.09"] {
+        assert!(log.contains(n), "'{n}' missing in {log}");
+    }
+    assert_eq!(f.reset(), fmi3::OK);
+    f.init();
+    assert_eq!(f.step(0.0, H), fmi3::OK, "{}", f.rec.dump());
+}

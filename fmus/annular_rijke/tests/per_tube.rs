@@ -160,13 +160,20 @@ fn fmi3_per_tube_arrays_give_the_library_plant() {
     assert_eq!(bits, library_run(&c), "FMI 3.0 face vs library");
 }
 
+/// (variable, value, all-tube value set first, what the message must say)
+type Refused = (
+    &'static str,
+    f64,
+    Option<(&'static str, f64)>,
+    &'static [&'static str],
+);
+
 /// A tube whose own values break xm < xg < Lt or leave an all-tube variable's range is
 /// refused at ExitInitializationMode with a message naming the tube and the variables; the
 /// instance stays in Initialization Mode (FMI 2.0) and runs once the value is fixed.
 #[test]
 fn fmi2_per_tube_checks_name_the_tube() {
-    // (variable, value, all-tube value set first, what the message must say)
-    let cases: [(&str, f64, Option<(&str, f64)>, &[&str]); 5] = [
+    let cases: [Refused; 5] = [
         (
             "tube_xm[5]",
             0.095,

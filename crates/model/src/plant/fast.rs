@@ -24,7 +24,7 @@
 use super::exact::{speaker_patterns, tube_pattern_columns, Transformed};
 use super::kernel;
 use crate::lti::c2d::c2d_zoh;
-use crate::lti::eig::{eigen, inverse_c, singular_values_c};
+use crate::lti::eig::{condition_1, eigen_packed, inverse, packed_columns};
 use crate::lti::StateSpace;
 use crate::rig::modal::{act_basis, mic_basis, tube_patterns};
 use crate::rig::network::{self, Network};
@@ -36,7 +36,7 @@ use wide::f64x4;
 
 /// Relative size below which a transformed matrix entry is round-off of an exact zero.
 const COUPLING_TOL: f64 = 1e-11;
-/// Eigenvector matrices with a larger 2-norm condition number use the dense fallback.
+/// Eigenvector matrices with a larger 1-norm condition number use the dense fallback.
 pub const MAX_COND: f64 = 1e6;
 /// Doubles per packed SIMD vector.
 const LANES_F64: usize = kernel::LANES;
@@ -823,50 +823,75 @@ impl FastPropagator {
             force_dense,
         } = spec;
         let arr = a.view((0, 0), (nr, nr)).into_owned();
-        let (vals, mut vecs) = eigen(&arr)?;
-        for j in 0..nr {
-            let nrm = vecs.column(j).norm();
+        // Real arithmetic on the packed eigenvectors throughout: the inverse, the residual
+        // and the condition number cost a quarter of their complex counterparts.
+        let (vals, mut u) = eigen_packed(&arr)?;
+        let cols = packed_columns(&vals);
+        for &(j, pair) in &cols {
+            let nrm = match pair {
+                None => u.column(j).norm(),
+                Some(k) => u.column(j).norm().hypot(u.column(k).norm()),
+            };
             if nrm > 0.0 {
-                vecs.column_mut(j).unscale_mut(nrm);
+                u.column_mut(j).unscale_mut(nrm);
+                if let Some(k) = pair {
+                    u.column_mut(k).unscale_mut(nrm);
+                }
             }
         }
-        let sv = singular_values_c(&vecs)?;
-        let smin = sv.iter().fold(f64::INFINITY, |m, &v| m.min(v));
-        let smax = sv.iter().fold(0.0f64, |m, &v| m.max(v));
-        let cond = if smin > 0.0 {
-            smax / smin
-        } else {
-            f64::INFINITY
-        };
-        // A V - V Lambda with real products (A is real) and V Lambda as a column scaling.
-        let av_re = &arr * vecs.map(|z| z.re);
-        let av_im = &arr * vecs.map(|z| z.im);
-        let mut r2 = 0.0;
-        for j in 0..nr {
-            for i in 0..nr {
-                let d = Complex64::new(av_re[(i, j)], av_im[(i, j)]) - vecs[(i, j)] * vals[j];
-                r2 += d.norm_sqr();
+        let w = inverse(&u);
+        let cond = w.as_ref().map_or(f64::INFINITY, |w| condition_1(&u, w));
+        // A U - U Lambda_R, the pairs' 2x2 blocks [a b; -b a] applied column-wise.
+        let mut r = &arr * &u;
+        for &(j, pair) in &cols {
+            let l = vals[j];
+            match pair {
+                None => r.column_mut(j).axpy(-l.re, &u.column(j), 1.0),
+                Some(k) => {
+                    r.column_mut(j).axpy(-l.re, &u.column(j), 1.0);
+                    r.column_mut(j).axpy(l.im, &u.column(k), 1.0);
+                    r.column_mut(k).axpy(-l.im, &u.column(j), 1.0);
+                    r.column_mut(k).axpy(-l.re, &u.column(k), 1.0);
+                }
             }
         }
-        let resid = r2.sqrt() / (arr.norm() * vecs.norm());
-        let n_pos = vals.iter().filter(|v| v.im > 0.0).count();
-        let n_neg = vals.iter().filter(|v| v.im < 0.0).count();
-        let inv = if !force_dense && cond <= MAX_COND && n_pos == n_neg {
-            inverse_c(&vecs)
-        } else {
-            None
-        };
+        let resid = r.norm() / (arr.norm() * u.norm());
+        let real_ok = cols
+            .iter()
+            .all(|&(j, pair)| pair.is_some() || vals[j].im == 0.0);
+        let w = w.filter(|_| !force_dense && cond <= MAX_COND && real_ok);
         let cplx = |m: DMatrix<f64>| m.map(|x| Complex64::new(x, 0.0));
-        let modal = inv.and_then(|inv| {
-            let reps: Vec<usize> = (0..nr).filter(|&j| vals[j].im >= 0.0).collect();
-            let lam: Vec<Complex64> = reps.iter().map(|&j| vals[j]).collect();
+        let modal = w.and_then(|w| {
+            // The representative of a pair is the member with Im > 0: with s = sign(Im
+            // lambda_j), v = u_j + i s u_k and its row of V^-1 is (w_j - i s w_k) / 2, so
+            // that x = sum_real u q + sum_pairs 2 Re(v q).
+            let m = cols.len();
+            let mut lam = Vec::with_capacity(m);
+            let mut v = DMatrix::zeros(nr, m);
+            let mut vinv = DMatrix::zeros(m, nr);
+            for (r, &(j, pair)) in cols.iter().enumerate() {
+                match pair {
+                    None => {
+                        lam.push(vals[j]);
+                        for i in 0..nr {
+                            v[(i, r)] = Complex64::new(u[(i, j)], 0.0);
+                            vinv[(r, i)] = Complex64::new(w[(j, i)], 0.0);
+                        }
+                    }
+                    Some(k) => {
+                        let sg = vals[j].im.signum();
+                        lam.push(Complex64::new(vals[j].re, vals[j].im.abs()));
+                        for i in 0..nr {
+                            v[(i, r)] = Complex64::new(u[(i, j)], sg * u[(i, k)]);
+                            vinv[(r, i)] = Complex64::new(0.5 * w[(j, i)], -0.5 * sg * w[(k, i)]);
+                        }
+                    }
+                }
+            }
             let weight: Vec<f64> = lam
                 .iter()
                 .map(|l| if l.im == 0.0 { 1.0 } else { 2.0 })
                 .collect();
-            let v = vecs.select_columns(&reps);
-            let vinv = inv.select_rows(&reps);
-            let m = reps.len();
             let nf = span.len() - nr;
             let b_r = cplx(b.rows(0, nr).into_owned());
             let mut vinv_b = &vinv * b_r;
@@ -1246,6 +1271,19 @@ impl FastPropagator {
         let a = u.a.view((0, 0), (nr, nr)).into_owned();
         let c = u.c.select_rows(&rows).columns(0, nr).into_owned();
         (&u.states, a, c, at)
+    }
+
+    /// The modes of the unit that owns pattern output `o`, if it is modal: eigenvalues
+    /// (real ones and the pair representatives, `Im > 0`) and their right eigenvectors over
+    /// the unit's states, the decomposition its propagation uses.
+    pub(crate) fn output_unit_modes(
+        &self,
+        o: usize,
+    ) -> Option<(&[Complex64], &DMatrix<Complex64>)> {
+        match &self.units[self.owner[o].0].kind {
+            Kind::Modal(m) => Some((&m.lam, &m.v)),
+            Kind::Dense(_) => None,
+        }
     }
 
     /// Number of states in the symmetry basis.

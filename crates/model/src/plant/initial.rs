@@ -119,7 +119,16 @@ pub fn initial_state_fast(cfg: &PlantConfig, fast: &mut FastPropagator) -> Resul
             .ok_or("target is no tube pattern")?;
         let (states, ac, rows, at) = fast.output_unit(o);
         let nc = ac.nrows();
-        let (vals, vecs) = eigen(&ac)?;
+        // The unit's own decomposition where it has one (an asymmetric rig's unit has 890
+        // states: a second decomposition per target would triple the build).
+        let owned;
+        let (vals, vecs) = match fast.output_unit_modes(o) {
+            Some(m) => m,
+            None => {
+                owned = eigen(&ac)?;
+                (owned.0.as_slice(), &owned.1)
+            }
+        };
         let mut best: Option<(f64, DVector<Complex64>)> = None;
         for (j, lam) in vals.iter().enumerate() {
             if lam.im < 2.0 * PI * 50.0 {

@@ -410,8 +410,8 @@ mod tests {
             let (vals, v) = eigen(&a).unwrap();
             let ac = a.map(|x| Complex64::new(x, 0.0));
             let (b, _) = balance(&a);
-            for j in 0..n {
-                let r = &ac * v.column(j) - v.column(j) * vals[j];
+            for (j, &l) in vals.iter().enumerate() {
+                let r = &ac * v.column(j) - v.column(j) * l;
                 // relative to the balanced norm (the similarity is exact, D cancels)
                 assert!(r.norm() < 1e-10 * b.norm(), "n = {n}, {j}: {}", r.norm());
             }

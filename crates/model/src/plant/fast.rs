@@ -24,7 +24,7 @@
 use super::exact::{speaker_patterns, tube_pattern_columns, Transformed};
 use super::kernel;
 use crate::lti::c2d::c2d_zoh;
-use crate::lti::eig::{condition_1, eigen_packed, inverse, packed_columns};
+use crate::lti::eig::{condition_1, eigen, eigen_packed, inverse, packed_columns};
 use crate::lti::StateSpace;
 use crate::rig::modal::{act_basis, mic_basis, tube_patterns};
 use crate::rig::network::{self, Network};
@@ -1284,6 +1284,45 @@ impl FastPropagator {
             Kind::Modal(m) => Some((&m.lam, &m.v)),
             Kind::Dense(_) => None,
         }
+    }
+
+    /// The modes with `lo_hz <= Im lambda / 2 pi <= hi_hz`, each with its eigenvector's
+    /// (unit 2-norm) complex amplitude in every tube pattern's pressure `e_b^T p_mic`, in
+    /// the order of `tube_patterns()`: from the units' own decompositions (a dense unit is
+    /// decomposed here).
+    pub fn modes_in_band(
+        &self,
+        lo_hz: f64,
+        hi_hz: f64,
+    ) -> Result<Vec<(Complex64, [Complex64; N_TUBES])>, String> {
+        let in_band = |l: &Complex64| {
+            let f = l.im / (2.0 * std::f64::consts::PI);
+            f >= lo_hz && f <= hi_hz
+        };
+        let mut out = Vec::new();
+        for u in &self.units {
+            let dense;
+            let (lam, v): (&[Complex64], &DMatrix<Complex64>) = match &u.kind {
+                Kind::Modal(m) => (&m.lam, &m.v),
+                Kind::Dense(_) => {
+                    dense = eigen(&u.a)?;
+                    (&dense.0, &dense.1)
+                }
+            };
+            for (j, l) in lam.iter().enumerate() {
+                if !in_band(l) {
+                    continue;
+                }
+                let mut amp = [Complex64::new(0.0, 0.0); N_TUBES];
+                for (r, &o) in u.outputs.iter().enumerate() {
+                    if o < POUT_U {
+                        amp[o] = (0..v.nrows()).map(|i| v[(i, j)] * u.c[(r, i)]).sum();
+                    }
+                }
+                out.push((*l, amp));
+            }
+        }
+        Ok(out)
     }
 
     /// Number of states in the symmetry basis.

@@ -5,6 +5,7 @@ pub mod exact;
 pub mod fast;
 pub mod initial;
 mod kernel;
+pub mod modes;
 pub mod noise;
 pub mod sim;
 

@@ -105,9 +105,24 @@ pub fn write<M: CoSimModel>(
 /// Builds the binaries and writes both FMUs in both versions under `out_dir/2.0` and
 /// `out_dir/3.0`; the controller carries the nominal design as `resources/design.json`.
 pub fn package_all(out_dir: &Path) -> Result<Packaged, String> {
+    package_with_design(out_dir, None)
+}
+
+/// As [`package_all`], the controller carrying the design file `design` (as `rijke design`
+/// writes it) instead of the nominal one; the file is checked as the FMU will load it.
+pub fn package_with_design(out_dir: &Path, design: Option<&Path>) -> Result<Packaged, String> {
+    let json = match design {
+        Some(path) => {
+            controller::load_design(path)?;
+            std::fs::read(path)
+                .map_err(|e| format!("cannot read --design {}: {e}", path.display()))?
+        }
+        None => {
+            let d = rijke_model::control::design::design(&rijke_model::rig::RigParams::hot())?;
+            serde_json::to_vec_pretty(&d).map_err(|e| e.to_string())?
+        }
+    };
     let bin = build_binaries()?;
-    let design = rijke_model::control::design::design(&rijke_model::rig::RigParams::hot())?;
-    let json = serde_json::to_vec_pretty(&design).map_err(|e| e.to_string())?;
     let plant_doc = documentation_html::<plant::AnnularRijke>("AnnularRijke", plant::DOCUMENTATION);
     let ctl_doc = documentation_html::<controller::ModalLqg>("ModalLQG", controller::DOCUMENTATION);
     let resources = [(controller::DESIGN_FILE.to_string(), json)];

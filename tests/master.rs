@@ -576,12 +576,11 @@ fn an_input_table_drives_inputs_at_every_communication_point() {
     let y = res.column("y").unwrap();
     let mut expect = 0.0;
     let mut uk = [0.0];
-    for k in 0..n {
+    for (k, &yk) in y.iter().enumerate().take(n) {
         assert!(
-            (y[k] - expect).abs() < 1e-12,
-            "t = {}: {} vs {expect}",
+            (yk - expect).abs() < 1e-12,
+            "t = {}: {yk} vs {expect}",
             res.time[k],
-            y[k]
         );
         table.values_at(res.time[k], &mut uk);
         if k % 2 == 0 {

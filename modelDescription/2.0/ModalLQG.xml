@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ModalLQG" guid="{a1bf3b16-ea02-1acb-70b7-3aed7b18de87}" description="Modal LQG controllers of the annular Rijke tube (Gelbert et al. 2012): cos/sin m=5 and cos m=6, sampled at 8192 Hz" author="rijke project" version="0.1.0" license="MIT" generationTool="rijke-fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ModalLQG" guid="{2240a020-1b65-f852-9859-c6d211e67be9}" description="Modal LQG controllers of the annular Rijke tube (Gelbert et al. 2012): cos/sin m=5 and cos m=6, sampled at the design's rate (8192 Hz)" author="rijke project" version="0.1.0" license="MIT" generationTool="rijke-fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ModalLQG" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -113,8 +113,8 @@
     <ScalarVariable name="t_on_m6c" valueReference="29" description="Switch-on time of the cos m=6 controller" causality="parameter" variability="tunable">
       <Real unit="s" min="-1000000000.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="sample_period" valueReference="30" description="Controller sample period 1/8192 s (the design's)" causality="local" variability="constant">
-      <Real unit="s" start="0.0001220703125"/>
+    <ScalarVariable name="sample_period" valueReference="30" description="Controller sample period: 1/sample_rate_hz of resources/design.json (1/8192 s for the paper's design)" causality="calculatedParameter" variability="fixed">
+      <Real unit="s"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -145,6 +145,7 @@
       <Unknown index="22"/>
       <Unknown index="23"/>
       <Unknown index="24"/>
+      <Unknown index="31"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ModalLQG" instantiationToken="{8a5d20f2-368c-7788-a771-bcc656d060f8}" description="Modal LQG controllers of the annular Rijke tube (Gelbert et al. 2012): cos/sin m=5 and cos m=6, sampled at 8192 Hz" author="rijke project" version="0.1.0" license="MIT" generationTool="rijke-fmi-export 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="ModalLQG" instantiationToken="{d1cc329a-f5c3-6184-64cf-12a2a1dd1a06}" description="Modal LQG controllers of the annular Rijke tube (Gelbert et al. 2012): cos/sin m=5 and cos m=6, sampled at the design's rate (8192 Hz)" author="rijke project" version="0.1.0" license="MIT" generationTool="rijke-fmi-export 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="ModalLQG" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" canHandleVariableCommunicationStepSize="true"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -42,7 +42,7 @@
     <Float64 name="t_on_m5c" valueReference="12" description="Switch-on time of the cos m=5 controller; before it the estimator runs, the output is zero" causality="parameter" variability="tunable" unit="s" min="-1000000000.0" max="1000000000.0" start="0.0"/>
     <Float64 name="t_on_m5s" valueReference="13" description="Switch-on time of the sin m=5 controller" causality="parameter" variability="tunable" unit="s" min="-1000000000.0" max="1000000000.0" start="0.0"/>
     <Float64 name="t_on_m6c" valueReference="14" description="Switch-on time of the cos m=6 controller" causality="parameter" variability="tunable" unit="s" min="-1000000000.0" max="1000000000.0" start="0.0"/>
-    <Float64 name="sample_period" valueReference="15" description="Controller sample period 1/8192 s (the design's)" causality="local" variability="constant" unit="s" start="0.0001220703125"/>
+    <Float64 name="sample_period" valueReference="15" description="Controller sample period: 1/sample_rate_hz of resources/design.json (1/8192 s for the paper's design)" causality="calculatedParameter" variability="fixed" unit="s"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="2" dependencies=""/>
@@ -59,5 +59,6 @@
     <InitialUnknown valueReference="6"/>
     <InitialUnknown valueReference="7"/>
     <InitialUnknown valueReference="8"/>
+    <InitialUnknown valueReference="15"/>
   </ModelStructure>
 </fmiModelDescription>

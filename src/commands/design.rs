@@ -21,6 +21,104 @@ pub struct DesignArgs {
     /// controller, closed loop).
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub choices: DesignChoices,
+}
+
+/// The design's choices; the defaults are the paper's (Sect. 4).
+#[derive(Args, Clone, Debug)]
+pub struct DesignChoices {
+    /// `lqry` output weight Q.
+    #[arg(
+        long = "q",
+        allow_negative_numbers = true,
+        value_name = "Q",
+        default_value_t = 1.0
+    )]
+    pub q: f64,
+    /// `lqry` input weight R.
+    #[arg(
+        long = "r",
+        allow_negative_numbers = true,
+        value_name = "R",
+        default_value_t = 1.0
+    )]
+    pub r: f64,
+    /// Kalman process-noise intensity Qn (at the plant input).
+    #[arg(
+        long = "qn",
+        allow_negative_numbers = true,
+        value_name = "QN",
+        default_value_t = 10000.0
+    )]
+    pub qn: f64,
+    /// Kalman measurement-noise intensity Rn.
+    #[arg(
+        long = "rn",
+        allow_negative_numbers = true,
+        value_name = "RN",
+        default_value_t = 1.0
+    )]
+    pub rn: f64,
+    /// Order of the reduced modal models (balanced truncation, the unstable part kept).
+    #[arg(long, value_name = "N", default_value_t = 12)]
+    pub order: usize,
+    /// Controller sample rate (Hz).
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "HZ",
+        default_value_t = 8192.0
+    )]
+    pub rate: f64,
+    /// Discretisation of the continuous controllers.
+    #[arg(long, value_enum, default_value = "tustin")]
+    pub method: MethodArg,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum MethodArg {
+    Tustin,
+    Zoh,
+}
+
+impl DesignChoices {
+    /// The options, checked: a bad value is named (`--rate 100`).
+    pub fn options(&self) -> Result<rijke_model::control::DesignOptions> {
+        use rijke_model::control::discrete::Method;
+        let o = rijke_model::control::DesignOptions {
+            weights: rijke_model::control::synth::Weights {
+                order: self.order,
+                q: self.q,
+                r: self.r,
+                qn: self.qn,
+                rn: self.rn,
+            },
+            sample_rate_hz: self.rate,
+            method: match self.method {
+                MethodArg::Tustin => Method::Tustin,
+                MethodArg::Zoh => Method::Zoh,
+            },
+        };
+        o.validate().map_err(|e| {
+            let flag = if e.starts_with("sample rate") {
+                format!("--rate {}", self.rate)
+            } else if e.starts_with("reduced order") {
+                format!("--order {}", self.order)
+            } else {
+                let name = e.split(' ').next().unwrap_or("").to_lowercase();
+                let value = match name.as_str() {
+                    "q" => self.q,
+                    "r" => self.r,
+                    "qn" => self.qn,
+                    _ => self.rn,
+                };
+                format!("--{name} {value}")
+            };
+            anyhow::anyhow!("{flag}: {e}")
+        })?;
+        Ok(o)
+    }
 }
 
 /// `a+bi` of a pole in 1/s with its frequency in Hz.
@@ -52,7 +150,14 @@ fn loop_rows(name: &str, s: &Summary) {
 
 pub fn run(args: &DesignArgs) -> Result<()> {
     let p = args.model.params()?;
-    let d = rijke_model::control::design(&p).map_err(anyhow::Error::msg)?;
+    let options = args.choices.options()?;
+    let d = rijke_model::control::design_with_options(&p, &options).map_err(|e| {
+        if e.contains("order") {
+            anyhow::anyhow!("--order {}: {e}", options.weights.order)
+        } else {
+            anyhow::anyhow!(e)
+        }
+    })?;
     std::fs::write(&args.out, serde_json::to_string_pretty(&d)?)
         .with_context(|| format!("cannot write --out {}", args.out.display()))?;
     println!(

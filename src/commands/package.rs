@@ -16,10 +16,15 @@ pub struct PackageArgs {
     /// ReadMe.md from our master, and results/ of our master importing them).
     #[arg(long, value_name = "DIR")]
     pub cross_check: Option<PathBuf>,
+    /// The controller FMU's design: a file written by `rijke design` (default: the paper's
+    /// design for the nominal rig).
+    #[arg(long, value_name = "FILE.json")]
+    pub design: Option<PathBuf>,
 }
 
 pub fn run(args: &PackageArgs) -> Result<()> {
-    let packaged = crate::package::package_all(&args.out_dir).map_err(anyhow::Error::msg)?;
+    let packaged = crate::package::package_with_design(&args.out_dir, args.design.as_deref())
+        .map_err(anyhow::Error::msg)?;
     for f in packaged.all() {
         let size = std::fs::metadata(f).map(|m| m.len()).unwrap_or(0);
         println!("wrote {} ({:.1} kB)", f.display(), size as f64 / 1e3);

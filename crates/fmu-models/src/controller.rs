@@ -2,7 +2,7 @@
 //! `rijke_model::control` behind the FMI variables.
 //!
 //! **Sampling semantics.** The controllers run on their own clock, `t_k = t_start + k Ts`,
-//! `Ts = 1/8192 s`. A `doStep` from `t` to `t + h` processes every sample instant in
+//! `Ts` the design's sample period (1/8192 s for the paper's design). A `doStep` from `t` to `t + h` processes every sample instant in
 //! `[t, t + h)`: each reads the microphone inputs as set for this step (held), computes the
 //! command and advances the estimators. The outputs `v_act` at the end of the step are the
 //! command of the last processed sample, held until the next one (zero-order hold). With
@@ -13,12 +13,12 @@
 //! them); longer steps see the input held over several samples.
 
 use rijke_fmi_export::{units, CoSimModel, Context, DefaultExperiment, ModelInfo, StepResult};
-use rijke_model::control::design::Design;
+use rijke_model::control::design::{Design, MIN_SAMPLE_RATE_HZ};
 use rijke_model::control::runtime::ModalController;
 
 /// The design file inside the FMU's `resources/`.
 pub const DESIGN_FILE: &str = "design.json";
-/// Controller sample period (s).
+/// Sample period of the paper's design (s): the default experiment's step.
 pub const SAMPLE_PERIOD: f64 = 1.0 / 8192.0;
 /// A sample instant this close (relative to `Ts`) to the end of a step belongs to the next.
 const SAMPLE_TOL: f64 = 1e-6;
@@ -57,13 +57,15 @@ rijke_fmi_export::variables! {
             description: "Switch-on time of the sin m=5 controller" },
         t_on_m6c: Real { causality: parameter, variability: tunable, unit: "s", start: 0.0, min: -1e9, max: 1e9,
             description: "Switch-on time of the cos m=6 controller" },
-        sample_period: Real { causality: local, variability: constant, unit: "s", start: SAMPLE_PERIOD,
-            description: "Controller sample period 1/8192 s (the design's)" },
+        sample_period: Real { causality: calculated_parameter, unit: "s",
+            description: "Controller sample period: 1/sample_rate_hz of resources/design.json (1/8192 s for the paper's design)" },
     }
 }
 
 /// The ModalLQG model.
 pub struct ModalLqg {
+    /// Sample period of the loaded design (s).
+    ts: f64,
     template: ModalController,
     ctl: ModalController,
     start: f64,
@@ -98,7 +100,7 @@ impl ModalLqg {
 }
 
 /// Reads and checks the design file; the message names the file and the problem.
-pub fn load_design(path: &std::path::Path) -> Result<ModalController, String> {
+pub fn load_design(path: &std::path::Path) -> Result<(ModalController, f64), String> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read design file {}: {e}", path.display()))?;
     let design: Design = serde_json::from_str(&text)
@@ -110,14 +112,29 @@ pub fn load_design(path: &std::path::Path) -> Result<ModalController, String> {
             design.modes.len()
         ));
     }
-    if (1.0 / design.sample_rate_hz - SAMPLE_PERIOD).abs() > 1e-12 {
+    let rate = design.sample_rate_hz;
+    if !(rate.is_finite() && (MIN_SAMPLE_RATE_HZ..=1e6).contains(&rate)) {
         return Err(format!(
-            "design file {}: sample rate {} Hz, this FMU runs at 8192 Hz",
-            path.display(),
-            design.sample_rate_hz
+            "design file {}: sample rate {rate} Hz outside [{MIN_SAMPLE_RATE_HZ}, 1e6] Hz",
+            path.display()
         ));
     }
-    ModalController::new(&design).map_err(|e| format!("design file {}: {e}", path.display()))
+    // The controllers were sampled for one period: the FMU's clock must be that one.
+    if let Some(m) = design
+        .modes
+        .iter()
+        .find(|m| (m.controller.h * rate - 1.0).abs() > 1e-9)
+    {
+        return Err(format!(
+            "design file {}: sample rate {rate} Hz, but controller {} was sampled at {} Hz",
+            path.display(),
+            m.label,
+            1.0 / m.controller.h
+        ));
+    }
+    ModalController::new(&design)
+        .map(|c| (c, 1.0 / rate))
+        .map_err(|e| format!("design file {}: {e}", path.display()))
 }
 
 impl CoSimModel for ModalLqg {
@@ -125,7 +142,7 @@ impl CoSimModel for ModalLqg {
     const INFO: ModelInfo = ModelInfo {
         description:
             "Modal LQG controllers of the annular Rijke tube (Gelbert et al. 2012): cos/sin m=5 \
-                      and cos m=6, sampled at 8192 Hz",
+                      and cos m=6, sampled at the design's rate (8192 Hz)",
         author: "rijke project",
         version: env!("CARGO_PKG_VERSION"),
         license: "MIT",
@@ -145,14 +162,22 @@ impl CoSimModel for ModalLqg {
             "no fmuResourceLocation given: the design file resources/design.json is needed",
         )?;
         let path = dir.join(DESIGN_FILE);
-        let template = load_design(&path)?;
-        ctx.log("logModel", &format!("loaded {}", path.display()));
+        let (template, ts) = load_design(&path)?;
+        ctx.log(
+            "logModel",
+            &format!("loaded {} ({} Hz)", path.display(), 1.0 / ts),
+        );
         Ok(ModalLqg {
+            ts,
             ctl: template.clone(),
             template,
             start: 0.0,
             next_sample: 0,
         })
+    }
+
+    fn calculated(&self, v: &mut ControllerVars) {
+        v.sample_period = self.ts;
     }
 
     fn initialize(
@@ -179,13 +204,13 @@ impl CoSimModel for ModalLqg {
         let end = t + h;
         // The sample clock must sit at (or just before) the step start; a restored state with
         // a non-finite or far-behind clock would make the loop below run (nearly) forever.
-        let tk0 = self.start + self.next_sample as f64 * SAMPLE_PERIOD;
-        if !tk0.is_finite() || tk0 < t - (1.0 + SAMPLE_TOL) * SAMPLE_PERIOD {
+        let tk0 = self.start + self.next_sample as f64 * self.ts;
+        if !tk0.is_finite() || tk0 < t - (1.0 + SAMPLE_TOL) * self.ts {
             return Err(format!(
                 "controller sample clock t_k = {tk0:e} s is inconsistent with the step start {t} s"
             ));
         }
-        if h / SAMPLE_PERIOD > MAX_SAMPLES_PER_STEP {
+        if h / self.ts > MAX_SAMPLES_PER_STEP {
             return Ok(StepResult::Discard(format!(
                 "communication step {h:e} s spans more than {MAX_SAMPLES_PER_STEP} controller \
                  samples; use shorter steps"
@@ -193,8 +218,8 @@ impl CoSimModel for ModalLqg {
         }
         let mut last = None;
         loop {
-            let tk = self.start + self.next_sample as f64 * SAMPLE_PERIOD;
-            if tk >= end - SAMPLE_TOL * SAMPLE_PERIOD {
+            let tk = self.start + self.next_sample as f64 * self.ts;
+            if tk >= end - SAMPLE_TOL * self.ts {
                 break;
             }
             last = Some(self.ctl.step(tk, &v.p_mic));

@@ -205,9 +205,9 @@ fn resources_problems() {
             vec!["two/design.json", "expected 3 controlled modes"],
         ),
         (
-            "sample rate 4096 Hz",
+            "sample rate 4096 Hz for controllers sampled at 8192 Hz",
             Some(file_uri(&rate)),
-            vec!["rate/design.json", "sample rate 4096"],
+            vec!["rate/design.json", "sample rate 4096", "sampled at 8192 Hz"],
         ),
         (
             "inconsistent dimensions",

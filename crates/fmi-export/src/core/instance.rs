@@ -73,11 +73,12 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
             let msg = format!("invalid variable declarations: {}", errs.join("; "));
             return Err(Box::new((ctx, msg)));
         }
-        let vars = M::Vars::with_start_values();
+        let mut vars = M::Vars::with_start_values();
         let model = match M::instantiate(&ctx) {
             Ok(m) => m,
             Err(e) => return Err(Box::new((ctx, format!("model instantiation failed: {e}")))),
         };
+        model.calculated(&mut vars);
         Ok(Instance {
             model,
             vars,
@@ -286,6 +287,7 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
         }
         self.vars = M::Vars::zeroed();
         self.layout.apply_start(&mut self.vars);
+        self.model.calculated(&mut self.vars);
         self.time = 0.0;
         self.last_successful_time = 0.0;
         self.terminate_requested = false;

@@ -205,6 +205,10 @@ pub trait CoSimModel: Sized + Send + 'static {
     /// variables; resources are under `ctx.resource_dir()`.
     fn instantiate(ctx: &Context) -> Result<Self, String>;
 
+    /// Sets the calculated parameters the model knows from instantiation (from its
+    /// resources, say); called after Instantiate and Reset, start values in place.
+    fn calculated(&self, _vars: &mut Self::Vars) {}
+
     /// Model-level parameter checks, run at ExitInitializationMode and after a tunable
     /// parameter was set while stepping. A message must name the variable and its valid range.
     /// (Per-variable `min`/`max` are checked by the layer on every set.)

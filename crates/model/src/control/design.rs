@@ -3,7 +3,7 @@
 
 use super::discrete::{EstimatorForm, Method};
 use super::modal::{minimal_model, staircase_order, symmetry_model};
-use super::synth::{synthesise, ContinuousDesign};
+use super::synth::{synthesise_with, ContinuousDesign, Weights};
 use crate::lti::freq::eval;
 use crate::lti::StateSpace;
 use crate::rig::modal::{act_basis, mic_basis, Azimuthal, CONTROLLED};
@@ -23,6 +23,42 @@ pub const ACTUATION_SCALE: f64 = 400.0;
 pub const DESIGN_SPEAKER_GAIN: f64 = 1.0;
 /// Chosen discretisation (see the crate README / `rijke design` output for the comparison).
 pub const METHOD: Method = Method::Tustin;
+
+/// Everything a design can be asked for; the defaults are the paper's.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DesignOptions {
+    pub weights: Weights,
+    /// Controller sample rate (Hz).
+    pub sample_rate_hz: f64,
+    pub method: Method,
+}
+
+impl Default for DesignOptions {
+    fn default() -> Self {
+        DesignOptions {
+            weights: Weights::default(),
+            sample_rate_hz: SAMPLE_RATE_HZ,
+            method: METHOD,
+        }
+    }
+}
+
+/// Lowest sample rate accepted (Hz): above twice the highest controlled frequency.
+pub const MIN_SAMPLE_RATE_HZ: f64 = 1200.0;
+
+impl DesignOptions {
+    /// The message names the bad value and its valid range.
+    pub fn validate(&self) -> Result<(), String> {
+        self.weights.validate()?;
+        let f = self.sample_rate_hz;
+        if !(f.is_finite() && (MIN_SAMPLE_RATE_HZ..=1e6).contains(&f)) {
+            return Err(format!(
+                "sample rate {f} Hz: must lie in [{MIN_SAMPLE_RATE_HZ}, 1e6] Hz (above twice the 560 Hz of the controlled modes)"
+            ));
+        }
+        Ok(())
+    }
+}
 
 /// State orders along the pipeline.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -66,6 +102,9 @@ pub struct Design {
     /// controllers were designed for `p / (rho c)_us` (see `modal::symmetry_model`).
     pub measurement_scale: f64,
     pub method: Method,
+    /// Reduced order and weights (absent in files of older versions: the paper's).
+    #[serde(default)]
+    pub weights: Weights,
     /// The rig the design was made for.
     pub params: RigParams,
     /// FNV-1a 64 (hex) of the f64 bytes of A, B, C, D of the complete model at the runtime
@@ -108,15 +147,28 @@ pub fn response_mismatch(g1: &StateSpace, g2: &StateSpace) -> f64 {
     num / den
 }
 
-/// Full pipeline with the default discretisation.
+/// Full pipeline with the paper's choices.
 pub fn design(p: &RigParams) -> Result<Design, String> {
-    design_with(p, METHOD)
+    design_with_options(p, &DesignOptions::default())
+}
+
+/// Full pipeline with the paper's weights and another discretisation.
+pub fn design_with(p: &RigParams, method: Method) -> Result<Design, String> {
+    design_with_options(
+        p,
+        &DesignOptions {
+            method,
+            ..DesignOptions::default()
+        },
+    )
 }
 
 /// Full pipeline: modal models through the symmetry blocks, minimal realisation, balanced
 /// truncation, LQG synthesis (once for m = 5, shared by cos and sin), sampling.
-pub fn design_with(p: &RigParams, method: Method) -> Result<Design, String> {
-    let h = 1.0 / SAMPLE_RATE_HZ;
+pub fn design_with_options(p: &RigParams, o: &DesignOptions) -> Result<Design, String> {
+    o.validate()?;
+    let method = o.method;
+    let h = 1.0 / o.sample_rate_hz;
     let g = DESIGN_SPEAKER_GAIN;
     let [c5, s5, c6] = CONTROLLED;
     let sin_cos_mismatch =
@@ -134,7 +186,7 @@ pub fn design_with(p: &RigParams, method: Method) -> Result<Design, String> {
             _ => {
                 let block = symmetry_model(p, az, g)?;
                 let min = minimal_model(p, az, g)?;
-                let cont = synthesise(&min.sys)?;
+                let cont = synthesise_with(&min.sys, &o.weights)?;
                 let ctrl = EstimatorForm::new(&cont.reduced, &cont.k, &cont.l, h, method)?;
                 let orders = Orders {
                     projection: network::build(p, g)?.ss.order(),
@@ -162,7 +214,8 @@ pub fn design_with(p: &RigParams, method: Method) -> Result<Design, String> {
         });
     }
     Ok(Design {
-        sample_rate_hz: SAMPLE_RATE_HZ,
+        sample_rate_hz: o.sample_rate_hz,
+        weights: o.weights,
         actuation_scale: ACTUATION_SCALE,
         measurement_scale: super::modal::measurement_scale(p),
         method,

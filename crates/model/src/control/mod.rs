@@ -7,5 +7,5 @@ pub mod modal;
 pub mod report;
 pub mod synth;
 
-pub use design::{design, design_with, Design, ModeDesign};
+pub use design::{design, design_with, design_with_options, Design, DesignOptions, ModeDesign};
 pub mod runtime;

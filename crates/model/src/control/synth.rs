@@ -50,21 +50,81 @@ impl ContinuousDesign {
     }
 }
 
-/// Reduces `minimal` and synthesises the LQG controller.
+/// The synthesis choices of one design: reduced order and LQG weights.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Weights {
+    /// Order of the reduced model (it keeps every unstable state).
+    pub order: usize,
+    /// `lqry` output weight Q and input weight R.
+    pub q: f64,
+    pub r: f64,
+    /// Kalman process-noise (at the plant input) and measurement-noise intensities.
+    pub qn: f64,
+    pub rn: f64,
+}
+
+impl Default for Weights {
+    /// The paper's values.
+    fn default() -> Self {
+        Weights {
+            order: REDUCED_ORDER,
+            q: Q_LQRY,
+            r: R_LQRY,
+            qn: QN_KALMAN,
+            rn: RN_KALMAN,
+        }
+    }
+}
+
+impl Weights {
+    /// Positive, finite weights and an order of at least 1; the message names the value.
+    pub fn validate(&self) -> Result<(), String> {
+        for (name, x) in [
+            ("Q", self.q),
+            ("R", self.r),
+            ("Qn", self.qn),
+            ("Rn", self.rn),
+        ] {
+            if !(x.is_finite() && x > 0.0) {
+                return Err(format!("{name} = {x}: must be finite and > 0"));
+            }
+        }
+        if self.order == 0 {
+            return Err("reduced order 0: must be at least the number of unstable states".into());
+        }
+        Ok(())
+    }
+}
+
+/// Reduces `minimal` to the paper's order and synthesises the LQG controller with the
+/// paper's weights.
 pub fn synthesise(minimal: &StateSpace) -> Result<ContinuousDesign, String> {
+    synthesise_with(minimal, &Weights::default())
+}
+
+/// Reduces `minimal` to `w.order` and synthesises the LQG controller with `w`'s weights.
+pub fn synthesise_with(minimal: &StateSpace, w: &Weights) -> Result<ContinuousDesign, String> {
+    w.validate()?;
     if minimal.n_inputs() != 1 || minimal.n_outputs() != 1 {
         return Err("synthesise: the modal model must be SISO".into());
     }
     if minimal.d.amax() != 0.0 {
         return Err("synthesise: expected a strictly proper modal model".into());
     }
-    let br = balred(minimal, REDUCED_ORDER)?;
+    if w.order > minimal.order() {
+        return Err(format!(
+            "reduced order {} exceeds the minimal model's {} states",
+            w.order,
+            minimal.order()
+        ));
+    }
+    let br = balred(minimal, w.order)?;
     let red = br.sys;
-    let q = DMatrix::from_element(1, 1, Q_LQRY);
-    let r = DMatrix::from_element(1, 1, R_LQRY);
+    let q = DMatrix::from_element(1, 1, w.q);
+    let r = DMatrix::from_element(1, 1, w.r);
     let (k, x) = lqry(&red, &q, &r)?;
-    let qn = DMatrix::from_element(1, 1, QN_KALMAN);
-    let rn = DMatrix::from_element(1, 1, RN_KALMAN);
+    let qn = DMatrix::from_element(1, 1, w.qn);
+    let rn = DMatrix::from_element(1, 1, w.rn);
     let (l, pm) = kalman(&red, &qn, &rn)?;
     // With D = 0 lqry is a plain CARE with state weight C'QC; the Kalman CARE is its dual.
     let care_lqr = care_residual(&red.a, &red.b, &(red.c.transpose() * &q * &red.c), &r, &x);

@@ -13,14 +13,15 @@ use std::f64::consts::PI;
 pub const BAND_HZ: (f64, f64) = (540.0, 580.0);
 /// Modes decaying faster than this (1/s) are left out (acoustic modes of the tubes alone).
 pub const MIN_GROWTH: f64 = -20.0;
-/// A mode whose m = 5 (or cos m = 6) patterns carry more than this fraction of its
-/// microphone pressure is labelled m = 5 (m = 6).
+/// A mode whose controlled patterns (cos/sin 5, cos 6) carry more than this fraction of its
+/// microphone pressure is labelled by the larger of its m = 5 and m = 6 parts.
 pub const LABEL_FRACTION: f64 = 0.5;
 
 /// One eigenvalue near the unstable modes.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct ModeNear {
-    /// `m5a`, `m5b` (the m = 5 pair, lower frequency first), `m6`, or `other`.
+    /// `m5a`, `m5b` (the m = 5 pair, lower frequency first), `m6`, or `other`; a rig so
+    /// asymmetric that more modes qualify gives `m5` / `m6'` to the further ones.
     pub label: String,
     pub freq_hz: f64,
     /// Real part of the eigenvalue (1/s).
@@ -60,18 +61,25 @@ pub fn unstable_modes(p: &RigParams) -> Result<Vec<ModeNear>, String> {
         .collect();
     out.sort_by(|a, b| a.freq_hz.total_cmp(&b.freq_hz));
     let mut m5 = 0;
+    let mut m6 = 0;
     for m in &mut out {
-        m.label = if m.fraction[0] + m.fraction[1] > LABEL_FRACTION {
+        let (f5, f6) = (m.fraction[0] + m.fraction[1], m.fraction[2]);
+        m.label = if f5 + f6 <= LABEL_FRACTION {
+            "other".into()
+        } else if f5 >= f6 {
             m5 += 1;
             match m5 {
                 1 => "m5a".into(),
                 2 => "m5b".into(),
                 _ => "m5".into(),
             }
-        } else if m.fraction[2] > LABEL_FRACTION {
-            "m6".into()
         } else {
-            "other".into()
+            m6 += 1;
+            if m6 == 1 {
+                "m6".into()
+            } else {
+                "m6'".into()
+            }
         };
     }
     Ok(out)

@@ -33,8 +33,7 @@ impl Rng {
 fn rig(i: usize, rng: &mut Rng) -> RigParams {
     let mut p = RigParams::hot();
     let spread = 10f64.powf(-6.0 + 4.7 * rng.uniform());
-    let mut jitter =
-        |x: &mut f64, rng: &mut Rng| *x *= 1.0 + spread * rng.normal().clamp(-3.0, 3.0);
+    let jitter = |x: &mut f64, rng: &mut Rng| *x *= 1.0 + spread * rng.normal().clamp(-3.0, 3.0);
     match i % 10 {
         // one tube only (a mirror axis through it)
         0 => jitter(&mut p.tubes[i % 12].heat_gain, rng),

@@ -65,14 +65,19 @@ impl DesignOptions {
 pub struct Orders {
     /// The projection of the complete model (Eq. 17).
     pub projection: usize,
-    /// The symmetry block with its modal speaker.
+    /// The symmetry block with its modal speaker (projection path: the truncated model).
     pub symmetry_block: usize,
     /// Structural zero removed.
     pub minimal: usize,
-    /// Staircase `minreal` on the symmetry block (cross-check; must equal `minimal`).
+    /// Staircase `minreal` on the symmetry block (cross-check; must equal `minimal`); 0 on
+    /// the projection path (not computed: the staircase is O(n^4)).
     pub staircase_minreal: usize,
     pub reduced: usize,
     pub n_unstable: usize,
+    /// Asymmetric rigs (projection path): acoustic modes kept and dropped by the modal
+    /// truncation (`control::projection`); absent for the symmetry-block path.
+    #[serde(default)]
+    pub truncation: Option<(usize, usize)>,
 }
 
 /// One controlled mode.
@@ -113,6 +118,10 @@ pub struct Design {
     /// Largest relative difference between the cos and sin m = 5 modal frequency responses
     /// (they share one controller; symmetry makes them equal up to round-off).
     pub sin_cos_mismatch: f64,
+    /// Asymmetric rigs: largest relative difference over 100..1000 Hz between a truncated
+    /// modal model and the complete projection it comes from (0 for the symmetry blocks).
+    #[serde(default)]
+    pub truncation_error: f64,
     pub modes: Vec<ModeDesign>,
 }
 
@@ -164,9 +173,14 @@ pub fn design_with(p: &RigParams, method: Method) -> Result<Design, String> {
 }
 
 /// Full pipeline: modal models through the symmetry blocks, minimal realisation, balanced
-/// truncation, LQG synthesis (once for m = 5, shared by cos and sin), sampling.
+/// truncation, LQG synthesis (once for m = 5, shared by cos and sin), sampling. An
+/// asymmetric rig has no symmetry blocks: its modal models come from the projection of the
+/// complete network, modally truncated (`control::projection`), one design per pattern.
 pub fn design_with_options(p: &RigParams, o: &DesignOptions) -> Result<Design, String> {
     o.validate()?;
+    if !p.is_symmetric() {
+        return design_by_projection(p, o);
+    }
     let method = o.method;
     let h = 1.0 / o.sample_rate_hz;
     let g = DESIGN_SPEAKER_GAIN;
@@ -195,6 +209,7 @@ pub fn design_with_options(p: &RigParams, o: &DesignOptions) -> Result<Design, S
                     staircase_minreal: staircase_order(p, az, g)?,
                     reduced: cont.reduced.order(),
                     n_unstable: cont.n_unstable,
+                    truncation: None,
                 };
                 let x = (orders, cont, ctrl);
                 if az.m == 5 {
@@ -222,6 +237,75 @@ pub fn design_with_options(p: &RigParams, o: &DesignOptions) -> Result<Design, S
         params: p.clone(),
         plant_hash: plant_hash(p)?,
         sin_cos_mismatch,
+        truncation_error: 0.0,
+        modes,
+    })
+}
+
+/// Largest `|G1 - G2| / max |G1|` over 100..1000 Hz, `G1` through its Hessenberg form (the
+/// 900-state projection: a dense solve per frequency would take minutes).
+fn response_mismatch_large(g1: &StateSpace, g2: &StateSpace) -> f64 {
+    let h1 = crate::lti::freq::HessenbergEvaluator::new(g1);
+    let mut num: f64 = 0.0;
+    let mut den: f64 = 0.0;
+    for k in 0..=180 {
+        let s = Complex64::new(0.0, 2.0 * PI * (100.0 + 5.0 * k as f64));
+        let (a, b) = (h1.eval_column(s, 0)[0], eval(g2, s)[(0, 0)]);
+        num = num.max((a - b).norm());
+        den = den.max(a.norm());
+    }
+    num / den
+}
+
+/// The projection path (see [`design_with_options`]): any rig, the only one for an asymmetric rig.
+pub fn design_by_projection(p: &RigParams, o: &DesignOptions) -> Result<Design, String> {
+    use super::modal::remove_structural_zeros;
+    use super::projection::{projection, truncated_models};
+    let h = 1.0 / o.sample_rate_hz;
+    let g = DESIGN_SPEAKER_GAIN;
+    let mut modes = Vec::new();
+    let mut truncation_error: f64 = 0.0;
+    let mut m5 = Vec::new();
+    for az in CONTROLLED {
+        let full = projection(p, az, g)?;
+        let t = truncated_models(p, az, g)?;
+        truncation_error = truncation_error.max(response_mismatch_large(&full, &t.passive));
+        let (model, kept, dropped) = (t.model, t.kept, t.dropped);
+        let min = remove_structural_zeros(&model)?;
+        let cont =
+            synthesise_with(&min.sys, &o.weights).map_err(|e| format!("{}: {e}", az.label()))?;
+        let ctrl = EstimatorForm::new(&cont.reduced, &cont.k, &cont.l, h, o.method)?;
+        if az.m == 5 {
+            m5.push(model.clone());
+        }
+        modes.push(ModeDesign {
+            pattern: az,
+            label: az.label(),
+            e_mic: mic_basis(az).iter().copied().collect(),
+            e_act: act_basis(az).iter().copied().collect(),
+            orders: Orders {
+                projection: full.order(),
+                symmetry_block: model.order(),
+                minimal: min.sys.order(),
+                staircase_minreal: 0,
+                reduced: cont.reduced.order(),
+                n_unstable: cont.n_unstable,
+                truncation: Some((kept, dropped)),
+            },
+            continuous: cont,
+            controller: ctrl,
+        });
+    }
+    Ok(Design {
+        sample_rate_hz: o.sample_rate_hz,
+        weights: o.weights,
+        actuation_scale: ACTUATION_SCALE,
+        measurement_scale: super::modal::measurement_scale(p),
+        method: o.method,
+        params: p.clone(),
+        plant_hash: plant_hash(p)?,
+        sin_cos_mismatch: response_mismatch(&m5[0], &m5[1]),
+        truncation_error,
         modes,
     })
 }

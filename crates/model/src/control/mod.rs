@@ -4,6 +4,7 @@ pub mod closed_loop;
 pub mod design;
 pub mod discrete;
 pub mod modal;
+pub mod projection;
 pub mod report;
 pub mod synth;
 

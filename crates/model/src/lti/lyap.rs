@@ -39,7 +39,12 @@ pub(crate) fn real_schur(a: &DMatrix<f64>) -> Result<RealSchur, String> {
                     break;
                 }
             }
-            found.ok_or_else(|| format!("real Schur form of a {n}x{n} matrix did not converge"))?
+            match found {
+                Some(x) => x,
+                None => schur_from_eigenvectors(a).ok_or_else(|| {
+                    format!("real Schur form of a {n}x{n} matrix did not converge")
+                })?,
+            }
         }
     };
     for j in 0..n {
@@ -64,6 +69,39 @@ pub(crate) fn real_schur(a: &DMatrix<f64>) -> Result<RealSchur, String> {
         i += 1;
     }
     Ok(RealSchur { q, t, blocks })
+}
+
+/// A real Schur form from the (bounded, faer) packed real eigenvectors `A U = U Lambda_R`:
+/// with `U = Q R`, `Q^T A Q = R Lambda_R R^-1` is upper quasi-triangular. `T` is computed
+/// as the orthogonal similarity `Q^T A Q` itself; `None` if `A` is not diagonalisable to
+/// working precision (the part below the blocks is not negligible).
+fn schur_from_eigenvectors(a: &DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
+    let n = a.nrows();
+    let (vals, u) = super::eig::eigen_packed(a).ok()?;
+    let q = u.qr().q();
+    let mut t = q.transpose() * a * &q;
+    let cols = super::eig::packed_columns(&vals);
+    let mut first = vec![0usize; n];
+    for &(j, pair) in &cols {
+        first[j] = j;
+        if let Some(k) = pair {
+            first[k] = j;
+        }
+    }
+    let tol = 1e-10 * a.norm();
+    for j in 0..n {
+        for i in (j + 1)..n {
+            // inside a 2x2 block: (j + 1, j) with first[j + 1] == j
+            if i == j + 1 && first[i] == j {
+                continue;
+            }
+            if t[(i, j)].abs() > tol {
+                return None;
+            }
+            t[(i, j)] = 0.0;
+        }
+    }
+    Some((q, t))
 }
 
 /// A deterministic pseudo-random orthogonal matrix (Q factor of a xorshift-filled matrix).

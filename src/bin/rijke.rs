@@ -2,7 +2,7 @@
 //! subcommands of `rijke::commands`.
 
 use clap::{Parser, Subcommand};
-use rijke::commands::{cosim, design, eig, export_ss, freqresp, package, simulate};
+use rijke::commands::{cosim, design, eig, export_ss, freqresp, package, sample, simulate, ExitCode};
 
 #[derive(Parser)]
 #[command(
@@ -34,6 +34,9 @@ enum Command {
     /// Co-simulate FMI 2.0 / 3.0 Co-Simulation FMUs: fixed communication step, Jacobi
     /// exchange, results as CSV.
     Cosim(cosim::CosimArgs),
+    /// One sample of a Monte-Carlo study: a rig with per-tube deviations (JSON spec), its
+    /// eigenvalues near the unstable modes, open-loop cycle and closed loop; one JSON row.
+    Sample(sample::SampleArgs),
 }
 
 fn main() {
@@ -47,10 +50,11 @@ fn main() {
         Some(Command::Freqresp(a)) => freqresp::run(&a),
         Some(Command::Design(a)) => design::run(&a),
         Some(Command::Cosim(a)) => cosim::run(&a),
+        Some(Command::Sample(a)) => sample::run(&a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
-        std::process::exit(1);
+        std::process::exit(e.downcast_ref::<ExitCode>().map_or(1, |c| c.code));
     }
 }
 

@@ -8,4 +8,21 @@ pub mod eig;
 pub mod export_ss;
 pub mod freqresp;
 pub mod package;
+pub mod sample;
 pub mod simulate;
+
+/// An error that ends `rijke` with its own exit status instead of 1 (`rijke sample`: 3 for
+/// a rig that is not physical, so that a study records it instead of failing).
+#[derive(Debug)]
+pub struct ExitCode {
+    pub code: i32,
+    pub message: String,
+}
+
+impl std::fmt::Display for ExitCode {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for ExitCode {}

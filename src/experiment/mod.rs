@@ -4,4 +4,5 @@
 pub mod analysis;
 pub mod report;
 pub mod scenario;
+pub mod study;
 pub mod through_master;

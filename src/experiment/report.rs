@@ -60,7 +60,7 @@ pub struct LimitCycle {
 /// The spectra of the uncontrolled and the controlled window at microphone 3.
 #[derive(Clone, Debug, Serialize)]
 pub struct Spectra {
-    pub method: &'static str,
+    pub method: String,
     pub resolution_hz: f64,
     pub uncontrolled_window_s: (f64, f64),
     pub uncontrolled_peak_hz: f64,
@@ -152,10 +152,36 @@ fn db(power: f64) -> f64 {
     10.0 * power.max(1e-300).log10()
 }
 
+/// The PSD peaks at microphone 3 in the `uncontrolled` and `controlled` windows (s) and the
+/// reduction between them. Both use one Welch segment, [`WELCH_SEGMENT`] or the shorter
+/// window, so that their resolution and normalisation agree.
+pub fn spectra(tr: &Trace, uncontrolled: (f64, f64), controlled: (f64, f64)) -> Spectra {
+    let dt = tr.dt();
+    let seg_s = WELCH_SEGMENT
+        .min(uncontrolled.1 - uncontrolled.0)
+        .min(controlled.1 - controlled.0);
+    let seg = (seg_s / dt).round() as usize;
+    let (f0, p0) = welch_psd(&tr.p3[tr.window(uncontrolled.0, uncontrolled.1)], dt, seg);
+    let before = band_peak(&f0, &p0, PEAK_BAND.0, PEAK_BAND.1);
+    // The recorded run ends one step before `controlled.1`: widen so the last sample is in.
+    let (f1, p1) = welch_psd(&tr.p3[tr.window(controlled.0, controlled.1 + 1.0)], dt, seg);
+    let after = band_peak(&f1, &p1, PEAK_BAND.0, PEAK_BAND.1);
+    Spectra {
+        method: format!("Welch: Hann segments of {seg_s} s, 50 % overlap, one-sided PSD"),
+        resolution_hz: 1.0 / seg_s,
+        uncontrolled_window_s: uncontrolled,
+        uncontrolled_peak_hz: before.0,
+        uncontrolled_peak_db: db(before.1),
+        controlled_window_s: controlled,
+        controlled_peak_hz: after.0,
+        controlled_peak_db: db(after.1),
+        reduction_db: db(before.1) - db(after.1),
+    }
+}
+
 /// Measures a run. The uncontrolled window is the second before the first switch-on or,
 /// with `whole_uncontrolled`, all of it from t = 0.
 pub fn summarise(sc: &Scenario, tr: &Trace, whole_uncontrolled: bool) -> Summary {
-    let dt = tr.dt();
     let t_first = sc.first_switch().unwrap_or(sc.stop);
     let a = if whole_uncontrolled {
         0.0
@@ -163,23 +189,8 @@ pub fn summarise(sc: &Scenario, tr: &Trace, whole_uncontrolled: bool) -> Summary
         (t_first - 1.0).max(0.0)
     };
     let w = tr.window(a, t_first);
-    let seg = (WELCH_SEGMENT / dt).round() as usize;
-    let (f0, p0) = welch_psd(&tr.p3[w.clone()], dt, seg);
-    let before = band_peak(&f0, &p0, PEAK_BAND.0, PEAK_BAND.1);
     let last = (sc.stop - LAST_WINDOW, sc.stop);
-    let (f1, p1) = welch_psd(&tr.p3[tr.window(last.0, last.1 + 1.0)], dt, seg);
-    let after = band_peak(&f1, &p1, PEAK_BAND.0, PEAK_BAND.1);
-    let spectra = Spectra {
-        method: "Welch: Hann segments of 1 s, 50 % overlap, one-sided PSD",
-        resolution_hz: 1.0 / WELCH_SEGMENT,
-        uncontrolled_window_s: (a, t_first),
-        uncontrolled_peak_hz: before.0,
-        uncontrolled_peak_db: db(before.1),
-        controlled_window_s: last,
-        controlled_peak_hz: after.0,
-        controlled_peak_db: db(after.1),
-        reduction_db: db(before.1) - db(after.1),
-    };
+    let spectra = spectra(tr, (a, t_first), last);
     let limit_cycle = {
         let here = (t_first >= 1.0).then(|| limit_cycle(tr, "run", t_first));
         match here {
@@ -212,7 +223,9 @@ pub fn summarise(sc: &Scenario, tr: &Trace, whole_uncontrolled: bool) -> Summary
     }
 }
 
-fn mode_decay(tr: &Trace, i: usize, t_on: f64, stop: f64, last: (f64, f64)) -> Decay {
+/// What happened to mode `i` after its switch-on at `t_on`: its decay rate where it starts
+/// [`MEASURABLE_DB`] above its floor (its peak over `last`), else why not.
+pub fn mode_decay(tr: &Trace, i: usize, t_on: f64, stop: f64, last: (f64, f64)) -> Decay {
     let floor = peak(&tr.modal[i], tr.window(last.0, last.1 + 1.0));
     let env = modal_envelope(tr, i, t_on, t_on + 0.02);
     let a0 = env.first().map_or(0.0, |e| e.1);

@@ -5,11 +5,13 @@ use super::scenario::{Scenario, STEP};
 use rijke_master::{CosimConfig, Progress, Simulation, StartValue};
 use std::path::Path;
 
-const PLANT: &str = "AnnularRijke";
-const CONTROLLER: &str = "ModalLQG";
+/// Instance names of the plant and controller FMUs (their model identifiers).
+pub const PLANT: &str = "AnnularRijke";
+pub const CONTROLLER: &str = "ModalLQG";
 const MODES: [&str; 3] = ["m5c", "m5s", "m6c"];
 
-fn start(var: &str, value: impl ToString) -> StartValue {
+/// `var = value` as a start value.
+pub fn start(var: &str, value: impl ToString) -> StartValue {
     StartValue {
         variable: var.to_string(),
         value: value.to_string(),
@@ -43,9 +45,22 @@ pub fn run(
     controller_fmu: &Path,
     progress: Option<&mut dyn FnMut(Progress)>,
 ) -> Result<Trace, String> {
+    run_with(sc, &[], plant_fmu, controller_fmu, progress)
+}
+
+/// [`run`] with further start values applied after the scenario's (per-tube parameters of a
+/// study's rig, for instance).
+pub fn run_with(
+    sc: &Scenario,
+    extra: &[StartValue],
+    plant_fmu: &Path,
+    controller_fmu: &Path,
+    progress: Option<&mut dyn FnMut(Progress)>,
+) -> Result<Trace, String> {
     let mut cfg = CosimConfig::new(sc.stop, STEP);
     cfg.start_time = sc.start;
     cfg.start_values = start_values(sc);
+    cfg.start_values.extend_from_slice(extra);
     cfg.record = Some(
         ["p_mic[3]", "p_m5c", "p_m5s", "p_m6c"]
             .iter()

@@ -3,7 +3,7 @@
 //! plant and the nominal controllers, measured; one JSON row on standard output.
 
 use super::ExitCode;
-use crate::experiment::study::{run_sample, InvalidRow, SampleError, SampleSpec};
+use crate::experiment::study::{run_sample, start_values, InvalidRow, SampleError, SampleSpec};
 use anyhow::{Context, Result};
 use clap::Args;
 use std::io::Read;
@@ -31,6 +31,10 @@ pub struct SampleArgs {
     /// The sample's spec: a JSON file, or '-' for standard input.
     #[arg(default_value = "-", value_name = "SPEC.json|-")]
     pub spec: PathBuf,
+    /// Print the run's start values ('A.x=VALUE', one per line: what a plain `rijke cosim`
+    /// of the same run takes as --start) instead of running it.
+    #[arg(long)]
+    pub starts: bool,
 }
 
 pub fn run(args: &SampleArgs) -> Result<()> {
@@ -46,11 +50,17 @@ pub fn run(args: &SampleArgs) -> Result<()> {
         (t, args.spec.display().to_string())
     };
     let spec = SampleSpec::parse(&text).map_err(|e| anyhow::anyhow!("spec ({origin}): {e}"))?;
-    match run_sample(&spec) {
-        Ok(row) => {
-            println!("{}", serde_json::to_string(&row)?);
-            Ok(())
-        }
+    let result = if args.starts {
+        start_values(&spec).map(|v| {
+            for s in v {
+                println!("{s}");
+            }
+        })
+    } else {
+        run_sample(&spec).map(|row| println!("{}", serde_json::to_string(&row).unwrap_or_default()))
+    };
+    match result {
+        Ok(()) => Ok(()),
         Err(SampleError::InvalidRig(why)) => {
             let row = InvalidRow {
                 status: "invalid_rig",

@@ -211,14 +211,8 @@ impl SampleSpec {
                 )
             })?;
             for (k, v) in d.iter().enumerate() {
-                // The value is nominal * (1 + d): it must stay positive.
-                if !(v.is_finite() && *v > -1.0) {
-                    return Err(format!(
-                        "deviations.{name}[{}] = {v}: a relative deviation must be finite \
-                         and > -1 (tube value = nominal x (1 + deviation))",
-                        k + 1
-                    ));
-                }
+                // Whether nominal * (1 + d) is physical is the rig check's to say.
+                finite(&format!("deviations.{name}[{}]", k + 1), *v)?;
             }
             deviations.push((q, d));
         }
@@ -320,6 +314,15 @@ impl SampleSpec {
         }
         v
     }
+}
+
+/// Every start value of the sample's run (the scenario's, then the rig's), as a plain
+/// `rijke cosim` of the same run needs them.
+pub fn start_values(spec: &SampleSpec) -> Result<Vec<StartValue>, SampleError> {
+    let rig = spec.rig().map_err(SampleError::InvalidRig)?;
+    let mut v = through_master::start_values(&spec.scenario());
+    v.extend(spec.tube_start_values(&rig));
+    Ok(v)
 }
 
 /// Why a sample gave no row.

@@ -66,6 +66,10 @@ def main(argv=None):
                        figures=not a.no_figures)
     except SpecError as e:
         p.error(str(e))
+    except runner.SampleFailed as e:
+        print("%s: error: %s\n(the finished samples are kept in %s/parts: rerun to resume)"
+              % (p.prog, e, a.out), file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("interrupted: the finished samples are in %s/parts; rerun the same command to "
               "resume" % a.out, file=sys.stderr)

@@ -2,7 +2,9 @@
 //! subcommands of `rijke::commands`.
 
 use clap::{Parser, Subcommand};
-use rijke::commands::{cosim, design, eig, export_ss, freqresp, package, sample, simulate, ExitCode};
+use rijke::commands::{
+    cosim, design, eig, export_ss, freqresp, package, sample, simulate, ExitCode,
+};
 
 #[derive(Parser)]
 #[command(

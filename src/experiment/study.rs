@@ -260,9 +260,7 @@ impl SampleSpec {
             noise_seed,
             noise_rms,
             plant_fmu: j.plant_fmu.unwrap_or_else(|| dir.join("AnnularRijke.fmu")),
-            controller_fmu: j
-                .controller_fmu
-                .unwrap_or_else(|| dir.join("ModalLQG.fmu")),
+            controller_fmu: j.controller_fmu.unwrap_or_else(|| dir.join("ModalLQG.fmu")),
         })
     }
 
@@ -633,4 +631,132 @@ fn unstable_modes(p: &RigParams) -> Result<Vec<ModeNear>, String> {
             .to_string(),
         })
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    const H: f64 = 1.0 / 8192.0;
+    const F: f64 = 558.0;
+
+    /// A trace over `[0, stop)` whose modal pressures are `modal(t)`.
+    fn trace(stop: f64, modal: impl Fn(f64) -> [f64; 3]) -> Trace {
+        let mut tr = Trace::default();
+        for k in 0..(stop / H).round() as usize {
+            let t = k as f64 * H;
+            let m = modal(t);
+            tr.push(t, m[0] + m[1] + m[2], m);
+        }
+        tr
+    }
+
+    fn wave(a: f64, phase: f64, t: f64) -> f64 {
+        a * (2.0 * PI * F * t - phase).cos()
+    }
+
+    #[test]
+    fn the_open_loop_types_follow_the_documented_rule() {
+        let cases: [(&str, Box<dyn Fn(f64) -> [f64; 3]>); 6] = [
+            (
+                "cos6",
+                Box::new(|t| [wave(3.0, 0.0, t), 0.0, wave(500.0, 0.0, t)]),
+            ),
+            (
+                "spinning_m5",
+                // Unequal (170 / 202 Pa) but a quarter period apart: still spinning.
+                Box::new(|t| [wave(170.0, 0.0, t), wave(202.0, PI / 2.0, t), 1.0]),
+            ),
+            (
+                "standing_m5",
+                // In phase, any orientation: standing.
+                Box::new(|t| [wave(300.0, 0.0, t), wave(120.0, 0.0, t), 0.0]),
+            ),
+            (
+                "mixed",
+                Box::new(|t| {
+                    [
+                        wave(200.0, 0.0, t),
+                        wave(200.0, PI / 2.0, t),
+                        wave(300.0, 0.0, t),
+                    ]
+                }),
+            ),
+            (
+                "decaying",
+                Box::new(|t| {
+                    let a = 100.0 * (-0.5 * t).exp();
+                    [wave(a, 0.0, t), wave(a, PI / 2.0, t), wave(2.0 * a, 0.0, t)]
+                }),
+            ),
+            (
+                "decaying",
+                Box::new(|t| [wave(0.5, 0.0, t), 0.0, wave(0.6, 0.0, t)]),
+            ),
+        ];
+        for (want, f) in cases {
+            let ol = open_loop(&trace(3.0, f), 3.0);
+            assert_eq!(ol.kind, want, "{ol:?}");
+        }
+    }
+
+    #[test]
+    fn the_pair_gives_ratio_phase_and_spin() {
+        let tr = trace(1.0, |t| [wave(100.0, 0.0, t), wave(50.0, PI / 3.0, t), 0.0]);
+        let w = tr.window(0.5, 1.0);
+        let (ratio, phase, spin) = pair(&tr.modal[0][w.clone()], &tr.modal[1][w]);
+        assert!((ratio - 0.5).abs() < 1e-2, "{ratio}");
+        assert!((phase - 60.0).abs() < 1.0, "{phase}");
+        let want = 2.0 * 0.5 * (PI / 3.0).sin() / 1.25;
+        assert!((spin - want).abs() < 1e-2, "{spin} vs {want}");
+    }
+
+    #[test]
+    fn the_closed_loop_is_stable_only_when_every_mode_decays_or_sits_at_the_floor() {
+        let on = 2.0;
+        let stop = 4.0;
+        let decays = trace(stop, |t| {
+            let a = if t < on {
+                500.0
+            } else {
+                500.0 * (-20.0 * (t - on)).exp()
+            };
+            [wave(0.005, 0.0, t), 0.0, wave(a.max(0.005), 0.0, t)]
+        });
+        let c = closed_loop(&decays, on, stop, 1e-5);
+        assert!(c.stable && !c.growing, "{c:?}");
+        let held = trace(stop, |t| [0.0, 0.0, wave(300.0, 0.0, t)]);
+        let c = closed_loop(&held, on, stop, 1e-5);
+        assert!(!c.stable && c.growing, "{c:?}");
+        // A mode held down at switch-on that the controllers destabilise.
+        let grows = trace(stop, |t| {
+            let a5 = if t < on {
+                0.3
+            } else {
+                0.3 * (2.0 * (t - on)).exp()
+            };
+            [
+                wave(a5, 0.0, t),
+                0.0,
+                wave(if t < on { 500.0 } else { 0.005 }, 0.0, t),
+            ]
+        });
+        let c = closed_loop(&grows, on, stop, 1e-5);
+        assert!(!c.stable && c.growing, "{c:?}");
+    }
+
+    #[test]
+    fn a_deviation_scales_the_nominal_value_of_its_tube() {
+        let mut d = [0.0; N_TUBES];
+        d[2] = 0.01;
+        let spec = SampleSpec::parse(
+            &serde_json::json!({"deviations": {"heat_gain": d}, "open_loop_s": 2, "closed_loop_s": 1})
+                .to_string(),
+        )
+        .unwrap();
+        let rig = spec.rig().unwrap();
+        assert_eq!(rig.tubes[2].heat_gain, 0.5 * 1.01);
+        assert_eq!(rig.tubes[3], Tube::default());
+    }
 }

@@ -1,5 +1,5 @@
-//! Shared by tests/ssp.rs and tests/cross_check.rs: packaging once per test binary, the
-//! Python checks of tests/python/ssp_checks.py, the CLI.
+//! Shared by tests/ssp.rs, tests/cross_check.rs and tests/study.rs: packaging once per test
+//! binary, the Python checks of tests/python/, the CLI.
 #![allow(dead_code)]
 
 use rijke::package::Packaged;
@@ -21,9 +21,17 @@ pub fn package(name: &str) -> (Packaged, PathBuf) {
 
 /// Runs a subcommand of tests/python/ssp_checks.py, which must pass; its JSON result.
 pub fn check(args: &[&str]) -> serde_json::Value {
-    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/python/ssp_checks.py");
+    check_script("ssp_checks.py", args)
+}
+
+/// Runs a subcommand of tests/python/`script`, which must pass; its JSON result (the last
+/// line of its output).
+pub fn check_script(script: &str, args: &[&str]) -> serde_json::Value {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/python")
+        .join(script);
     let out = Command::new(python())
-        .arg(script)
+        .arg(&script)
         .args(args)
         .output()
         .expect("cannot run Python: run scripts/test.sh, which creates .venv with fmpy");

@@ -652,13 +652,16 @@ mod tests {
         tr
     }
 
+    /// A named synthetic run: modal pressures against time.
+    type Case = (&'static str, Box<dyn Fn(f64) -> [f64; 3]>);
+
     fn wave(a: f64, phase: f64, t: f64) -> f64 {
         a * (2.0 * PI * F * t - phase).cos()
     }
 
     #[test]
     fn the_open_loop_types_follow_the_documented_rule() {
-        let cases: [(&str, Box<dyn Fn(f64) -> [f64; 3]>); 6] = [
+        let cases: [Case; 6] = [
             (
                 "cos6",
                 Box::new(|t| [wave(3.0, 0.0, t), 0.0, wave(500.0, 0.0, t)]),

@@ -2,6 +2,7 @@
 
 import argparse
 import sys
+from pathlib import Path
 
 from .spec import SpecError, StudySpec, parse_a0, parse_sigmas
 from . import runner
@@ -75,8 +76,9 @@ def main(argv=None):
               "resume" % a.out, file=sys.stderr)
         return 130
     print(format_summary(summarise(spec, df)))
-    print("wrote %s/samples.parquet (%d rows)%s" % (
-        a.out, len(df), "" if a.no_figures else ", probabilities.png, reduction_db.png"))
+    table = "samples.parquet" if (Path(a.out) / "samples.parquet").exists() else "samples.csv"
+    print("wrote %s/%s (%d rows), summary.json%s" % (
+        a.out, table, len(df), "" if a.no_figures else ", probabilities.png, reduction_db.png"))
     return 0
 
 

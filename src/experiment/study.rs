@@ -33,6 +33,7 @@ use super::report::{mode_decay, spectra, LAST_WINDOW};
 use super::scenario::Scenario;
 use super::through_master::{self, start, PLANT};
 use rijke_master::StartValue;
+use rijke_model::plant::modes::{m5_split_hz, unstable_modes, ModeNear};
 use rijke_model::plant::PlantConfig;
 use rijke_model::rig::params::{Tube, N_TUBES};
 use rijke_model::rig::RigParams;
@@ -347,7 +348,9 @@ impl std::fmt::Display for SampleError {
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct Row {
     pub status: &'static str,
-    /// Labels of the eigenvalues near the unstable modes (540 to 580 Hz), by frequency.
+    /// Labels of the eigenvalues near the unstable modes (540 to 580 Hz, decaying slower
+    /// than 20 1/s), by frequency: `m5a`, `m5b` (the m = 5 pair, lower frequency first),
+    /// `m6`, `other` (see `rijke_model::plant::modes`).
     pub eig_labels: String,
     /// How many of them grow.
     pub eig_n_unstable: usize,
@@ -357,7 +360,7 @@ pub struct Row {
     pub m5b_growth_rate_per_s: Option<f64>,
     pub m6_freq_hz: Option<f64>,
     pub m6_growth_rate_per_s: Option<f64>,
-    /// `|f(m5a) - f(m5b)|`: the split of the degenerate pair.
+    /// `f(m5b) - f(m5a)`: the split of the degenerate pair.
     pub m5_split_hz: Option<f64>,
     /// Open loop at T: `cos6`, `spinning_m5`, `standing_m5`, `mixed` or `decaying`.
     pub ol_type: &'static str,
@@ -431,15 +434,8 @@ pub fn run_sample(spec: &SampleSpec) -> Result<Row, SampleError> {
 pub fn row(spec: &SampleSpec, modes: &[ModeNear], tr: &Trace) -> Row {
     let t = spec.open_loop_s;
     let stop = t + spec.closed_loop_s;
-    let pick = |label: &str| {
-        modes
-            .iter()
-            .filter(|m| m.label == label)
-            .max_by(|a, b| a.growth_rate.total_cmp(&b.growth_rate))
-    };
+    let pick = |label: &str| modes.iter().find(|m| m.label == label);
     let (m5a, m5b, m6) = (pick("m5a"), pick("m5b"), pick("m6"));
-    let mut by_freq: Vec<&ModeNear> = modes.iter().collect();
-    by_freq.sort_by(|a, b| a.freq_hz.total_cmp(&b.freq_hz));
     let ol = open_loop(tr, t);
     let cl = closed_loop(tr, t, stop, spec.noise_rms);
     // The controlled spectrum: the last LAST_WINDOW s, or the second half of a shorter
@@ -449,7 +445,7 @@ pub fn row(spec: &SampleSpec, modes: &[ModeNear], tr: &Trace) -> Row {
     let decay = |i: usize| mode_decay(tr, i, t, stop, (stop - w, stop)).decay_rate_per_s;
     Row {
         status: "ok",
-        eig_labels: by_freq
+        eig_labels: modes
             .iter()
             .map(|m| m.label.as_str())
             .collect::<Vec<_>>()
@@ -461,7 +457,7 @@ pub fn row(spec: &SampleSpec, modes: &[ModeNear], tr: &Trace) -> Row {
         m5b_growth_rate_per_s: m5b.map(|m| m.growth_rate),
         m6_freq_hz: m6.map(|m| m.freq_hz),
         m6_growth_rate_per_s: m6.map(|m| m.growth_rate),
-        m5_split_hz: m5a.zip(m5b).map(|(a, b)| (a.freq_hz - b.freq_hz).abs()),
+        m5_split_hz: m5_split_hz(modes),
         ol_type: ol.kind,
         ol_window_start_s: t - OL_WINDOW,
         ol_window_end_s: t,
@@ -600,37 +596,6 @@ pub fn closed_loop(tr: &Trace, t_on: f64, stop: f64, noise_rms: f64) -> ClosedLo
         end,
         floor,
     }
-}
-
-// TODO(unstable_modes): stand-in for `rijke_model::rig::analysis::unstable_modes` until it
-// is merged from main; replace `ModeNear` and `unstable_modes` by the library's.
-/// An eigenvalue near the symmetric rig's unstable modes.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ModeNear {
-    pub freq_hz: f64,
-    pub growth_rate: f64,
-    pub label: String,
-}
-
-// TODO(unstable_modes): see above.
-fn unstable_modes(p: &RigParams) -> Result<Vec<ModeNear>, String> {
-    let rows = rijke_model::rig::analysis::eigen_rows(p)?;
-    Ok(rows
-        .into_iter()
-        .filter(|r| r.freq_hz >= 540.0 && r.freq_hz <= 580.0)
-        .filter(|r| r.kind == "acoustic" || r.kind == "unlabelled")
-        .map(|r| ModeNear {
-            freq_hz: r.freq_hz,
-            growth_rate: r.growth_rate,
-            label: match (r.m, r.trig) {
-                (Some(5), Some("cos")) => "m5a",
-                (Some(5), Some("sin")) => "m5b",
-                (Some(6), Some("cos")) => "m6",
-                _ => "other",
-            }
-            .to_string(),
-        })
-        .collect())
 }
 
 #[cfg(test)]

@@ -71,6 +71,12 @@ def main(argv=None):
         print("%s: error: %s\n(the finished samples are kept in %s/parts: rerun to resume)"
               % (p.prog, e, a.out), file=sys.stderr)
         return 1
+    except (OSError, TimeoutError) as e:
+        if a.scheduler is None:
+            raise
+        print("%s: error: cannot use --scheduler %s: %s" % (p.prog, a.scheduler, e),
+              file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("interrupted: the finished samples are in %s/parts; rerun the same command to "
               "resume" % a.out, file=sys.stderr)

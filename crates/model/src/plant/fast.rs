@@ -23,6 +23,7 @@
 
 use super::exact::{speaker_patterns, tube_pattern_columns, Transformed};
 use super::kernel;
+use super::simd::{Isa, Kernel, Ops, Packed, Token};
 use crate::lti::c2d::c2d_zoh;
 use crate::lti::eig::{eigen, inverse_c, singular_values_c};
 use crate::lti::StateSpace;
@@ -32,14 +33,11 @@ use crate::rig::params::{N_SPEAKERS, N_TUBES};
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use serde::Serialize;
-use wide::f64x4;
 
 /// Relative size below which a transformed matrix entry is round-off of an exact zero.
 const COUPLING_TOL: f64 = 1e-11;
 /// Eigenvector matrices with a larger 2-norm condition number use the dense fallback.
 pub const MAX_COND: f64 = 1e6;
-/// Doubles per packed SIMD vector.
-const LANES_F64: usize = kernel::LANES;
 /// Discretisations kept per unit (the nominal step first).
 const CACHE: usize = 4;
 
@@ -70,27 +68,6 @@ fn zoh_factor(lam: Complex64, h: f64) -> Complex64 {
     em1 / lam
 }
 
-/// Dot product with four accumulators (vectorisable, fixed summation order).
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let mut acc = [0.0f64; 4];
-    let mut ca = a.chunks_exact(4);
-    let mut cb = b.chunks_exact(4);
-    for (x, y) in (&mut ca).zip(&mut cb) {
-        acc[0] += x[0] * y[0];
-        acc[1] += x[1] * y[1];
-        acc[2] += x[2] * y[2];
-        acc[3] += x[3] * y[3];
-    }
-    let mut tail = 0.0;
-    for (x, y) in ca.remainder().iter().zip(cb.remainder()) {
-        tail += x * y;
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
-}
-
 /// The feeder's states of a modal unit taken from symmetry-basis coordinates.
 fn feeder_state(m: &Modal, xt: &DVector<f64>) -> DVector<f64> {
     match &m.feed {
@@ -105,7 +82,7 @@ struct ModalStep {
     dt: f64,
     /// `mu = exp(lambda h)`, per unit input the modal input vector
     /// `phi(lambda h) h (V^-1 B)_i`, and the output rows, packed for the kernel.
-    coef: Vec<f64x4>,
+    coef: Packed,
 }
 
 /// A feed-forward subsystem (another unit, dense) that drives a modal unit.
@@ -116,8 +93,9 @@ struct ModalFeed {
     states: Vec<usize>,
     /// `q = V^-1 x_R - ytil x_F` (representatives x feeder states).
     ytil: DMatrix<Complex64>,
-    /// The feeder's contribution to the outputs, `C_R Y`.
-    c_feed: Vec<Vec<f64>>,
+    /// The feeder's contribution to the outputs, `C_R Y`, per output row packed like the
+    /// feeder's state (`kernel::Feed`).
+    c_feed: Packed,
 }
 
 #[derive(Clone, Debug)]
@@ -138,9 +116,11 @@ struct Modal {
     feed: Option<ModalFeed>,
     steps: Vec<ModalStep>,
     shape: kernel::Shape,
+    /// The instruction set the data is packed for and the kernels run with.
+    simd: Token,
     /// The modal coordinates, packed (`kernel::get` reads mode `j`).
-    q: Vec<f64x4>,
-    /// The modal part of the owned outputs for `q` (without the feeder's contribution).
+    q: Packed,
+    /// The owned outputs for `q` and the feeder's state.
     y: Vec<f64>,
     /// `q` and `y` before the last step (the step writes out of place, so that one step can
     /// be undone by swapping back).
@@ -149,7 +129,7 @@ struct Modal {
 
 #[derive(Clone, Debug, Default)]
 struct ModalPrev {
-    q: Vec<f64x4>,
+    q: Packed,
     y: Vec<f64>,
 }
 
@@ -190,23 +170,26 @@ impl Modal {
         self.steps.len() - 1
     }
 
-    /// Exact step over `dt` with the unit inputs `u` held; updates the modal outputs.
-    fn step(&mut self, u: &[f64], dt: f64) {
-        let k = self.discretised(dt);
+    /// Exact step with the discretisation `k` and the unit inputs `u` held, out of place
+    /// (the previous state stays for an undo); updates the outputs.
+    #[inline(always)]
+    fn step_with<O: Ops>(&mut self, o: O, u: &[f64], k: usize, before: &[Unit]) {
         std::mem::swap(&mut self.q, &mut self.prev.q);
         std::mem::swap(&mut self.y, &mut self.prev.y);
-        kernel::step(
+        kernel::step_with(
+            o,
             self.shape,
-            &self.steps[k].coef,
+            self.steps[k].coef.as_slice(),
             u,
-            &self.prev.q,
-            &mut self.q,
+            self.prev.q.as_slice(),
+            self.q.as_mut_slice(),
+            feed_of(self.feed.as_ref(), before),
             &mut self.y,
         );
     }
 
     fn is_finite(&self) -> bool {
-        self.q.iter().all(|v| v.is_finite().all())
+        kernel::is_finite(&self.q)
     }
 
     /// Back to the state before the last step.
@@ -215,24 +198,16 @@ impl Modal {
         std::mem::swap(&mut self.y, &mut self.prev.y);
     }
 
-    /// Recomputes the modal outputs after `q` was set.
-    fn refresh(&mut self) {
+    /// Recomputes the outputs after `q` (or the feeder's state, in `before`) was set.
+    fn refresh(&mut self, before: &[Unit]) {
         let coef = &self.steps[0].coef;
-        kernel::outputs(self.shape, coef, &self.q, &mut self.y);
+        let feed = feed_of(self.feed.as_ref(), before);
+        kernel::outputs(self.simd, self.shape, coef, &self.q, feed, &mut self.y);
     }
 
     /// Mode `j`: (re, im).
     fn mode(&self, j: usize) -> (f64, f64) {
-        kernel::get(&self.q, j)
-    }
-
-    /// Output row `o` given the feeder's state `xf` (empty without a feeder).
-    fn output(&self, o: usize, xf: &[f64]) -> f64 {
-        let y = self.y[o];
-        match &self.feed {
-            Some(f) => y + dot(&f.c_feed[o], xf),
-            None => y,
-        }
+        kernel::get(self.shape, &self.q, j)
     }
 
     /// Block-diagonal union of modal blocks without inputs, outputs and feeders.
@@ -253,11 +228,8 @@ impl Modal {
             c += pm;
         }
         let dts: Vec<f64> = parts[0].steps.iter().map(|s| s.dt).collect();
-        let shape = kernel::Shape {
-            modes: m,
-            inputs: 0,
-            outputs: 0,
-        };
+        let simd = parts[0].simd;
+        let shape = kernel::Shape::new(m, 0, 0, simd.isa());
         let mut merged = Modal {
             lam: parts.iter().flat_map(|p| p.lam.clone()).collect(),
             v,
@@ -269,15 +241,16 @@ impl Modal {
             feed: None,
             steps: Vec::new(),
             shape,
-            q: vec![f64x4::ZERO; shape.state_len()],
+            simd,
+            q: kernel::state(shape),
             y: Vec::new(),
             prev: ModalPrev {
-                q: vec![f64x4::ZERO; shape.state_len()],
+                q: kernel::state(shape),
                 y: Vec::new(),
             },
         };
         for (j, (re, im)) in modes.into_iter().enumerate() {
-            kernel::set(&mut merged.q, j, re, im);
+            kernel::set(shape, &mut merged.q, j, re, im);
         }
         // The same discretisations in the same cache order as every other unit.
         for dt in dts {
@@ -308,18 +281,30 @@ impl Modal {
         x
     }
 
-    fn set_physical(&mut self, x: &DVector<f64>, xf: &DVector<f64>) {
-        self.q.fill(f64x4::ZERO);
+    fn set_physical(&mut self, x: &DVector<f64>, xf: &DVector<f64>, before: &[Unit]) {
+        self.q.fill(0.0);
         for j in 0..self.lam.len() {
             let q: Complex64 = (0..x.len())
                 .map(|i| self.vinv[(j, i)] * x[i])
                 .sum::<Complex64>()
                 - self.feed_term(j, xf);
             let im = if self.lam[j].im == 0.0 { 0.0 } else { q.im };
-            kernel::set(&mut self.q, j, q.re, im);
+            kernel::set(self.shape, &mut self.q, j, q.re, im);
         }
-        self.refresh();
+        self.refresh(before);
     }
+}
+
+/// The feeder term of a modal unit's outputs from its feeder among the units `before` it
+/// (feeders are dense and come first).
+fn feed_of<'a>(feed: Option<&'a ModalFeed>, before: &'a [Unit]) -> Option<kernel::Feed<'a>> {
+    feed.map(|f| match &before[f.unit].kind {
+        Kind::Dense(d) => kernel::Feed {
+            c: f.c_feed.as_slice(),
+            x: d.x.as_slice(),
+        },
+        Kind::Modal(_) => unreachable!("feeders are dense"),
+    })
 }
 
 #[derive(Clone, Debug)]
@@ -327,17 +312,49 @@ struct Dense {
     a: DMatrix<f64>,
     b: DMatrix<f64>,
     c: DMatrix<f64>,
-    steps: Vec<(f64, DMatrix<f64>, DMatrix<f64>)>,
-    x: DVector<f64>,
-    scratch: DVector<f64>,
+    /// Per step length, the columns of `[Phi Gamma]`, each padded to whole vectors.
+    steps: Vec<(f64, Packed)>,
+    lanes: usize,
+    /// The state, padded like a column (the padding stays zero, as do Phi's padding rows).
+    x: Packed,
+    /// The state before the last step (the step writes out of place, for an undo).
+    scratch: Packed,
 }
 
 impl Dense {
+    fn new(a: DMatrix<f64>, b: DMatrix<f64>, c: DMatrix<f64>, isa: Isa) -> Dense {
+        let rows = a.nrows().div_ceil(isa.lanes()) * isa.lanes();
+        Dense {
+            a,
+            b,
+            c,
+            steps: Vec::new(),
+            lanes: isa.lanes(),
+            x: Packed::zeros(rows),
+            scratch: Packed::zeros(rows),
+        }
+    }
+
+    fn n(&self) -> usize {
+        self.a.nrows()
+    }
+
+    /// The state (without the padding).
+    fn x(&self) -> &[f64] {
+        &self.x.as_slice()[..self.n()]
+    }
+
+    fn set_x(&mut self, x: &[f64]) {
+        let n = self.n();
+        self.x.fill(0.0);
+        self.x.as_mut_slice()[..n].copy_from_slice(x);
+    }
+
     fn discretised(&mut self, dt: f64) -> usize {
         if let Some(k) = self.steps.iter().position(|s| s.0 == dt) {
             return k;
         }
-        let n = self.a.nrows();
+        let n = self.n();
         let sys = StateSpace::unnamed(
             self.a.clone(),
             self.b.clone(),
@@ -345,32 +362,27 @@ impl Dense {
             DMatrix::zeros(0, self.b.ncols()),
         );
         let d = c2d_zoh(&sys, dt);
+        let rows = n.div_ceil(self.lanes) * self.lanes;
+        let mut cols = Packed::zeros(rows * (n + self.b.ncols()));
+        let data = cols.as_mut_slice();
+        for (j, col) in d.a.column_iter().chain(d.b.column_iter()).enumerate() {
+            data[j * rows..j * rows + n].copy_from_slice(col.as_slice());
+        }
         if self.steps.len() >= CACHE {
             self.steps.truncate(CACHE - 1);
         }
-        self.steps.push((dt, d.a, d.b));
+        self.steps.push((dt, cols));
         self.steps.len() - 1
     }
 
-    fn step(&mut self, u: &[f64], dt: f64) {
-        let k = self.discretised(dt);
-        let (_, phi, gamma) = &self.steps[k];
-        let n = self.x.len();
-        if n == 0 {
-            return;
-        }
-        // Column by column over the column-major slices (vectorises; gemv's generic path on
-        // these 7 x 7 blocks does not). The previous state stays in `scratch` for an undo.
-        let y = self.scratch.as_mut_slice();
-        y.fill(0.0);
-        let cols = phi.as_slice().chunks_exact(n).zip(self.x.iter());
-        let inputs = gamma.as_slice().chunks_exact(n).zip(u.iter());
-        for (col, &xj) in cols.chain(inputs) {
-            for (yi, &a) in y.iter_mut().zip(col) {
-                *yi += a * xj;
-            }
-        }
+    /// `x <- Phi x + Gamma u` with the discretisation `k`, column by column.
+    #[inline(always)]
+    fn step_with<O: Ops>(&mut self, o: O, u: &[f64], k: usize) {
         std::mem::swap(&mut self.x, &mut self.scratch);
+        let n = self.n();
+        let cols = self.steps[k].1.as_slice();
+        let x0 = &self.scratch.as_slice()[..n];
+        kernel::combine_with(o, cols, x0, u, self.x.as_mut_slice());
     }
 }
 
@@ -415,7 +427,16 @@ impl Unit {
     fn state_len(&self) -> usize {
         match &self.kind {
             Kind::Modal(m) => 2 * m.lam.len(),
-            Kind::Dense(d) => d.x.len(),
+            Kind::Dense(d) => d.n(),
+        }
+    }
+
+    /// Ensures the discretisation for `dt`; its index (the same in every unit: they all see
+    /// the same sequence of step lengths).
+    fn discretised(&mut self, dt: f64) -> usize {
+        match &mut self.kind {
+            Kind::Modal(m) => m.discretised(dt),
+            Kind::Dense(d) => d.discretised(dt),
         }
     }
 
@@ -512,10 +533,13 @@ pub struct FastPropagator {
     units: Vec<Unit>,
     /// `x_T = T^T x` (orthogonal symmetry basis).
     basis: DMatrix<f64>,
-    /// `e_tube[k][b]`, its transpose `e_pat[b][k]`, `e_sp[j][a]`.
-    e_tube: [[f64; N_TUBES]; N_TUBES],
-    e_pat: [[f64; N_TUBES]; N_TUBES],
+    /// `e_sp[j][a]`.
     e_sp: [[f64; N_SPEAKERS]; N_SPEAKERS],
+    /// Packed columns (each padded to whole vectors): `e_tube[k][.]` per tube `k` (physical
+    /// to tube patterns) and `e_pat[b][.]` per pattern `b` (`e_pat[b][k] = e_tube[k][b]`,
+    /// patterns to physical).
+    tube_cols: Packed,
+    pat_cols: Packed,
     /// Physical inputs `[v (6), n (12), d (12)]` and their patterns.
     u_phys: [f64; N_PIN],
     u_pat: [f64; N_PIN],
@@ -527,6 +551,35 @@ pub struct FastPropagator {
     owner: [(usize, usize); N_POUT],
     /// Whether the previous buffers hold the state before the last step.
     undoable: bool,
+    /// The instruction set of the kernels.
+    simd: Token,
+    /// Whether `u_us` has feedthrough from the voltages.
+    u_us_reads_v: bool,
+    /// The inputs and result of the last [`prepare`](Self::prepare) while they are still
+    /// valid (nothing it reads changed since): preparing again is then a copy.
+    prepared: Option<Prepared>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+struct Prepared {
+    noise: [u64; N_TUBES],
+    u_sat: u64,
+    u_us: [f64; N_TUBES],
+}
+
+/// Twelve doubles and their padding in vector-aligned storage (a transform's result).
+#[repr(C, align(64))]
+struct Row([f64; 16]);
+
+impl Row {
+    fn zero() -> Row {
+        Row([0.0; 16])
+    }
+}
+
+/// Doubles per packed column of a pattern transform (12 padded to whole vectors).
+fn transform_rows(isa: Isa) -> usize {
+    N_TUBES.div_ceil(isa.lanes()) * isa.lanes()
 }
 
 /// The pattern bases: `e_tube[k][b]` (tube k in tube pattern b), `e_sp[j][a]` (speaker j in
@@ -711,8 +764,18 @@ fn unit_partition(net: &Network, at: &DMatrix<f64>) -> Result<Partition, String>
 }
 
 impl FastPropagator {
-    /// Decomposes the network and prepares the step `dt`.
+    /// Decomposes the network and prepares the step `dt`, for this process's instruction
+    /// set ([`Isa::selected`]).
     pub fn new(net: &Network, dt: f64) -> Result<Self, String> {
+        Self::with_isa(net, dt, Isa::selected())
+    }
+
+    /// Like [`new`](Self::new) with a given instruction set (for comparisons between sets:
+    /// results differ between them in the last bits); an error if the CPU lacks it.
+    pub fn with_isa(net: &Network, dt: f64, isa: Isa) -> Result<Self, String> {
+        let simd = isa
+            .token()
+            .ok_or(format!("this CPU does not run {}", isa.name()))?;
         let ss = &net.ss;
         let Transformed { t, at, bt, ct } = Transformed::of(net);
         let (e_tube, e_sp) = pattern_bases();
@@ -720,19 +783,34 @@ impl FastPropagator {
         let (b_pat, c_pat) = pattern_matrices((&bt, &ct), (&in_idx, &out_idx), &e_tube, &e_sp);
         let feed = feedthrough(ss, &in_idx, &out_idx)?;
         let (feeders, specs) = unit_partition(net, &at)?;
-        let (units, owner) = Self::units(&at, &b_pat, &c_pat, feeders, specs, dt)?;
+        let (units, owner) = Self::units(&at, &b_pat, &c_pat, feeders, specs, dt, simd)?;
+        let rows = transform_rows(isa);
+        let mut tube_cols = Packed::zeros(N_TUBES * rows);
+        let mut pat_cols = Packed::zeros(N_TUBES * rows);
+        for k in 0..N_TUBES {
+            for b in 0..N_TUBES {
+                tube_cols.as_mut_slice()[k * rows + b] = e_tube[k][b];
+                pat_cols.as_mut_slice()[b * rows + k] = e_tube[k][b];
+            }
+        }
+        let u_us_reads_v = feed[POUT_U..]
+            .iter()
+            .any(|f| f.iter().any(|&(i, _)| (PIN_V..PIN_N).contains(&i)));
         let mut p = FastPropagator {
             units,
             basis: t,
-            e_tube,
-            e_pat: std::array::from_fn(|b| std::array::from_fn(|k| e_tube[k][b])),
             e_sp,
+            tube_cols,
+            pat_cols,
             u_phys: [0.0; N_PIN],
             u_pat: [0.0; N_PIN],
             y_pat: [0.0; N_POUT],
             feed,
             owner,
             undoable: false,
+            simd,
+            u_us_reads_v,
+            prepared: None,
         };
         p.refresh_outputs();
         Ok(p)
@@ -747,6 +825,7 @@ impl FastPropagator {
         feeders: Vec<Vec<usize>>,
         specs: Vec<(Vec<usize>, Option<usize>)>,
         dt: f64,
+        simd: Token,
     ) -> Result<(Vec<Unit>, Owners), String> {
         let n = at.nrows();
         let bmax = b_pat.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -801,7 +880,7 @@ impl FastPropagator {
                 c,
                 force_dense: is_feeder,
             };
-            units.push(Self::unit(spec, dt)?);
+            units.push(Self::unit(spec, dt, simd)?);
         }
         if let Some(o) = owner.iter().position(|o| o.0 == usize::MAX) {
             return Err(format!("pattern output {o} is not inside one unit"));
@@ -810,7 +889,7 @@ impl FastPropagator {
         Ok((units, owner))
     }
 
-    fn unit(spec: UnitSpec, dt: f64) -> Result<Unit, String> {
+    fn unit(spec: UnitSpec, dt: f64, simd: Token) -> Result<Unit, String> {
         let UnitSpec {
             span,
             nr,
@@ -887,17 +966,15 @@ impl FastPropagator {
                 }
                 let b_f = cplx(b.rows(nr, nf).into_owned());
                 vinv_b -= &ytil * b_f;
-                let c_feed = (0..outputs.len())
-                    .map(|o| {
-                        (0..nf)
-                            .map(|i| {
-                                (0..m)
-                                    .map(|j| weight[j] * (cv[(o, j)] * ytil[(j, i)]).re)
-                                    .sum()
-                            })
-                            .collect()
-                    })
-                    .collect();
+                let rows_f = nf.div_ceil(simd.isa().lanes()) * simd.isa().lanes();
+                let mut c_feed = Packed::zeros(outputs.len() * rows_f);
+                for o in 0..outputs.len() {
+                    for i in 0..nf {
+                        c_feed.as_mut_slice()[o * rows_f + i] = (0..m)
+                            .map(|j| weight[j] * (cv[(o, j)] * ytil[(j, i)]).re)
+                            .sum();
+                    }
+                }
                 feed = Some(ModalFeed {
                     unit: fu,
                     states: span[nr..].to_vec(),
@@ -921,11 +998,7 @@ impl FastPropagator {
                         .collect()
                 })
                 .collect();
-            let shape = kernel::Shape {
-                modes: m,
-                inputs: vinv_b.ncols(),
-                outputs: outputs.len(),
-            };
+            let shape = kernel::Shape::new(m, vinv_b.ncols(), outputs.len(), simd.isa());
             let mut md = Modal {
                 lam,
                 v,
@@ -937,10 +1010,11 @@ impl FastPropagator {
                 feed,
                 steps: Vec::new(),
                 shape,
-                q: vec![f64x4::ZERO; shape.state_len()],
+                simd,
+                q: kernel::state(shape),
                 y: vec![0.0; outputs.len()],
                 prev: ModalPrev {
-                    q: vec![f64x4::ZERO; shape.state_len()],
+                    q: kernel::state(shape),
                     y: vec![0.0; outputs.len()],
                 },
             };
@@ -951,15 +1025,7 @@ impl FastPropagator {
             Some(md) => (span[..nr].to_vec(), Kind::Modal(Box::new(md))),
             None => {
                 // Dense over the whole span (its own copy of any feeder states).
-                let ns = span.len();
-                let mut d = Dense {
-                    x: DVector::zeros(ns),
-                    scratch: DVector::zeros(ns),
-                    a: a.clone(),
-                    b: b.clone(),
-                    c: c.clone(),
-                    steps: Vec::new(),
-                };
+                let mut d = Dense::new(a.clone(), b.clone(), c.clone(), simd.isa());
                 d.discretised(dt);
                 (span.clone(), Kind::Dense(Box::new(d)))
             }
@@ -975,6 +1041,11 @@ impl FastPropagator {
             residual: resid,
             kind,
         })
+    }
+
+    /// The instruction set the modal units run with.
+    pub fn isa(&self) -> Isa {
+        self.simd.isa()
     }
 
     /// Per-unit sizes, conditioning and kind.
@@ -1009,80 +1080,156 @@ impl FastPropagator {
 
     /// Speaker voltages, held until changed.
     pub fn set_voltages(&mut self, v: &[f64; N_SPEAKERS]) {
+        let old = &self.u_phys[PIN_V..PIN_V + N_SPEAKERS];
+        if old.iter().zip(v).all(|(a, b)| a.to_bits() == b.to_bits()) {
+            return;
+        }
+        if self.u_us_reads_v {
+            self.prepared = None;
+        }
         self.u_phys[PIN_V..PIN_V + N_SPEAKERS].copy_from_slice(v);
         for a in 0..N_SPEAKERS {
             self.u_pat[PIN_V + a] = (0..N_SPEAKERS).map(|j| self.e_sp[j][a] * v[j]).sum();
         }
     }
 
-    /// Tube-pattern inputs from physical ones: `x_b = sum_k e_tube[k][b] x_k`, accumulated
-    /// row by row (`e_tube[k]` is contiguous over the patterns, so this vectorises).
-    fn set_tube_inputs(&mut self, base: usize, x: &[f64; N_TUBES]) {
+    /// Tube-pattern inputs from physical ones: `x_b = sum_k e_tube[k][b] x_k`.
+    #[inline(always)]
+    fn set_tube_inputs_with<O: Ops>(&mut self, o: O, base: usize, x: &[f64; N_TUBES]) {
         self.u_phys[base..base + N_TUBES].copy_from_slice(x);
-        let mut acc = [0.0; N_TUBES];
+        let mut acc = Row::zero();
         if x.iter().any(|&v| v != 0.0) {
-            for (e, &xk) in self.e_tube.iter().zip(x) {
-                for (a, &eb) in acc.iter_mut().zip(e) {
-                    *a += eb * xk;
-                }
-            }
+            let rows = self.tube_cols.len() / N_TUBES;
+            kernel::combine_with(o, self.tube_cols.as_slice(), x, &[], &mut acc.0[..rows]);
         }
-        self.u_pat[base..base + N_TUBES].copy_from_slice(&acc);
+        self.u_pat[base..base + N_TUBES].copy_from_slice(&acc.0[..N_TUBES]);
     }
 
     /// Physical outputs (`base` 0: `p_mic`, `POUT_U`: `u_us`) with feedthrough:
-    /// `y_k = sum_b e_pat[b][k] y_b + D u`, accumulated pattern by pattern.
-    fn outputs(&self, base: usize, y: &mut [f64; N_TUBES]) {
-        let mut acc = [0.0; N_TUBES];
-        for (e, &yb) in self.e_pat.iter().zip(&self.y_pat[base..base + N_TUBES]) {
-            for (a, &ek) in acc.iter_mut().zip(e) {
-                *a += ek * yb;
-            }
-        }
-        for (k, a) in acc.iter_mut().enumerate() {
+    /// `y_k = sum_b e_pat[b][k] y_b + D u`.
+    #[inline(always)]
+    fn outputs_with<O: Ops>(&self, o: O, base: usize, y: &mut [f64; N_TUBES]) {
+        let mut acc = Row::zero();
+        let rows = self.pat_cols.len() / N_TUBES;
+        let yb = &self.y_pat[base..base + N_TUBES];
+        kernel::combine_with(o, self.pat_cols.as_slice(), yb, &[], &mut acc.0[..rows]);
+        for (k, a) in acc.0[..N_TUBES].iter_mut().enumerate() {
             for &(i, v) in &self.feed[base + k] {
                 *a += v * self.u_phys[i];
             }
         }
-        *y = acc;
+        y.copy_from_slice(&acc.0[..N_TUBES]);
     }
 
     /// Sets the noise, computes `u_us` (with zero excess) and sets the dead-zone excess.
     pub fn prepare(&mut self, noise: &[f64], u_sat: f64, u_us: &mut [f64; N_TUBES]) {
         let mut nz = [0.0; N_TUBES];
         nz.copy_from_slice(&noise[..N_TUBES]);
-        self.set_tube_inputs(PIN_N, &nz);
-        // u_us has no feedthrough from the excess (checked at construction), so the previous
-        // excess may stay set while u_us is evaluated.
-        self.outputs(POUT_U, u_us);
-        let d = u_us.map(|uu| uu - uu.clamp(-u_sat, u_sat));
-        self.set_tube_inputs(PIN_D, &d);
+        let key = (nz.map(f64::to_bits), u_sat.to_bits());
+        if let Some(p) = &self.prepared {
+            if (p.noise, p.u_sat) == key {
+                *u_us = p.u_us;
+                return;
+            }
+        }
+        struct Run<'a> {
+            p: &'a mut FastPropagator,
+            noise: &'a [f64; N_TUBES],
+            u_sat: f64,
+            u_us: &'a mut [f64; N_TUBES],
+        }
+        impl Kernel for Run<'_> {
+            type Output = ();
+            #[inline(always)]
+            fn run<O: Ops>(self, o: O) {
+                self.p.set_tube_inputs_with(o, PIN_N, self.noise);
+                // u_us has no feedthrough from the excess (checked at construction), so the
+                // previous excess may stay set while u_us is evaluated.
+                self.p.outputs_with(o, POUT_U, self.u_us);
+                let s = self.u_sat;
+                let d = self.u_us.map(|uu| uu - uu.clamp(-s, s));
+                self.p.set_tube_inputs_with(o, PIN_D, &d);
+            }
+        }
+        let simd = self.simd;
+        simd.run(Run {
+            p: self,
+            noise: &nz,
+            u_sat,
+            u_us,
+        });
+        self.prepared = Some(Prepared {
+            noise: key.0,
+            u_sat: key.1,
+            u_us: *u_us,
+        });
     }
 
     /// Microphone pressures with the current inputs.
     pub fn p_mic(&self, p: &mut [f64; N_TUBES]) {
-        self.outputs(0, p);
+        struct Run<'a>(&'a FastPropagator, &'a mut [f64; N_TUBES]);
+        impl Kernel for Run<'_> {
+            type Output = ();
+            #[inline(always)]
+            fn run<O: Ops>(self, o: O) {
+                self.0.outputs_with(o, 0, self.1)
+            }
+        }
+        self.simd.run(Run(self, p));
+    }
+
+    /// The discretisation index of `dt` (computed for every unit if new).
+    fn discretised(&mut self, dt: f64) -> usize {
+        let mut k = None;
+        for u in &mut self.units {
+            let ku = u.discretised(dt);
+            debug_assert!(k.is_none_or(|k| k == ku), "units share the cache order");
+            k = Some(ku);
+        }
+        k.unwrap_or(0)
     }
 
     /// Exact step over `dt` with the inputs held. Returns whether the new state is finite
     /// (from the outputs: a non-finite mode makes every output sum it enters non-finite, so
     /// only units without outputs are checked directly).
     pub fn step(&mut self, dt: f64) -> bool {
-        for unit in &mut self.units {
-            for (x, &i) in unit.u.iter_mut().zip(&unit.inputs) {
-                *x = self.u_pat[i];
-            }
-            match &mut unit.kind {
-                Kind::Modal(m) => m.step(&unit.u, dt),
-                Kind::Dense(d) => d.step(&unit.u, dt),
+        let k = self.discretised(dt);
+        // Every unit in one pass in one SIMD context (a call per unit costs more than the
+        // smaller units' arithmetic).
+        struct Run<'a> {
+            units: &'a mut [Unit],
+            u_pat: &'a [f64; N_PIN],
+            k: usize,
+        }
+        impl Kernel for Run<'_> {
+            type Output = ();
+            #[inline(always)]
+            fn run<O: Ops>(self, o: O) {
+                for i in 0..self.units.len() {
+                    let (before, rest) = self.units.split_at_mut(i);
+                    let unit = &mut rest[0];
+                    for (x, &j) in unit.u.iter_mut().zip(&unit.inputs) {
+                        *x = self.u_pat[j];
+                    }
+                    match &mut unit.kind {
+                        Kind::Modal(m) => m.step_with(o, &unit.u, self.k, before),
+                        Kind::Dense(d) => d.step_with(o, &unit.u, self.k),
+                    }
+                }
             }
         }
+        self.simd.run(Run {
+            units: &mut self.units,
+            u_pat: &self.u_pat,
+            k,
+        });
         self.undoable = true;
+        self.prepared = None;
         self.refresh_outputs();
         self.y_pat.iter().all(|v| v.is_finite())
             && self.units.iter().all(|u| match &u.kind {
                 Kind::Modal(m) => !m.y.is_empty() || m.is_finite(),
-                Kind::Dense(d) => d.x.iter().all(|v| v.is_finite()),
+                Kind::Dense(d) => kernel::is_finite(&d.x),
             })
     }
 
@@ -1099,29 +1246,24 @@ impl FastPropagator {
             }
         }
         self.undoable = false;
+        self.prepared = None;
         self.refresh_outputs();
         true
     }
 
+    /// The pattern outputs from the units' outputs (modal units keep theirs up to date).
     fn refresh_outputs(&mut self) {
-        let units = &self.units;
-        for unit in units {
+        for unit in &self.units {
             match &unit.kind {
                 Kind::Modal(m) => {
-                    let xf: &[f64] = match &m.feed {
-                        Some(f) => match &units[f.unit].kind {
-                            Kind::Dense(d) => d.x.as_slice(),
-                            Kind::Modal(_) => unreachable!("feeders are dense"),
-                        },
-                        None => &[],
-                    };
                     for (r, &o) in unit.outputs.iter().enumerate() {
-                        self.y_pat[o] = m.output(r, xf);
+                        self.y_pat[o] = m.y[r];
                     }
                 }
                 Kind::Dense(d) => {
                     for (r, &o) in unit.outputs.iter().enumerate() {
-                        self.y_pat[o] = d.c.row(r).dot(&d.x.transpose());
+                        let row = d.c.row(r);
+                        self.y_pat[o] = row.iter().zip(d.x()).map(|(a, b)| a * b).sum();
                     }
                 }
             }
@@ -1147,7 +1289,7 @@ impl FastPropagator {
                         s.push(im);
                     }
                 }
-                Kind::Dense(d) => s.extend(d.x.iter()),
+                Kind::Dense(d) => s.extend(d.x()),
             }
         }
     }
@@ -1156,7 +1298,7 @@ impl FastPropagator {
     pub fn is_finite(&self) -> bool {
         self.units.iter().all(|u| match &u.kind {
             Kind::Modal(m) => m.is_finite(),
-            Kind::Dense(d) => d.x.iter().all(|v| v.is_finite()),
+            Kind::Dense(d) => kernel::is_finite(&d.x),
         })
     }
 
@@ -1165,7 +1307,6 @@ impl FastPropagator {
     }
 
     pub fn set_state(&mut self, s: &[f64]) -> Result<(), String> {
-        self.undoable = false;
         if s.len() != self.state_len() {
             return Err(format!(
                 "state has {} entries, the fast plant {}",
@@ -1173,21 +1314,24 @@ impl FastPropagator {
                 self.state_len()
             ));
         }
+        self.undoable = false;
+        self.prepared = None;
         let mut off = 0;
-        for u in &mut self.units {
-            match &mut u.kind {
+        for i in 0..self.units.len() {
+            let (before, rest) = self.units.split_at_mut(i);
+            match &mut rest[0].kind {
                 Kind::Modal(m) => {
                     // Zero the padding too (a non-finite input of a failed step reaches it).
-                    m.q.fill(f64x4::ZERO);
+                    m.q.fill(0.0);
                     for j in 0..m.lam.len() {
-                        kernel::set(&mut m.q, j, s[off + 2 * j], s[off + 2 * j + 1]);
+                        kernel::set(m.shape, &mut m.q, j, s[off + 2 * j], s[off + 2 * j + 1]);
                     }
-                    m.refresh();
+                    m.refresh(before);
                     off += 2 * m.lam.len();
                 }
                 Kind::Dense(d) => {
-                    let n = d.x.len();
-                    d.x.copy_from_slice(&s[off..off + n]);
+                    let n = d.n();
+                    d.set_x(&s[off..off + n]);
                     off += n;
                 }
             }
@@ -1206,7 +1350,7 @@ impl FastPropagator {
         for u in &self.units {
             let x = match &u.kind {
                 Kind::Modal(m) => m.physical(&feeder_state(m, &xt)),
-                Kind::Dense(d) => d.x.clone(),
+                Kind::Dense(d) => DVector::from_column_slice(d.x()),
             };
             for (i, &s) in u.states.iter().enumerate() {
                 if !done[s] {
@@ -1256,14 +1400,17 @@ impl FastPropagator {
     /// Sets the state from symmetry-basis coordinates `x_T = T^T x`.
     pub(crate) fn set_symmetry_state(&mut self, xt: &DVector<f64>) {
         self.undoable = false;
-        for u in &mut self.units {
+        self.prepared = None;
+        for i in 0..self.units.len() {
+            let (before, rest) = self.units.split_at_mut(i);
+            let u = &mut rest[0];
             let xs = DVector::from_iterator(u.states.len(), u.states.iter().map(|&s| xt[s]));
             match &mut u.kind {
                 Kind::Modal(m) => {
                     let xf = feeder_state(m, xt);
-                    m.set_physical(&xs, &xf)
+                    m.set_physical(&xs, &xf, before)
                 }
-                Kind::Dense(d) => d.x.copy_from(&xs),
+                Kind::Dense(d) => d.set_x(xs.as_slice()),
             }
         }
         self.refresh_outputs();
@@ -1277,13 +1424,10 @@ impl FastPropagator {
             .iter()
             .map(|u| match &u.kind {
                 Kind::Modal(m) => {
-                    let feed = m
-                        .feed
-                        .as_ref()
-                        .map_or(0, |f| f.c_feed.iter().map(Vec::len).sum::<usize>());
-                    LANES_F64 * (m.steps[0].coef.len() + m.q.len()) + feed
+                    let feed = m.feed.as_ref().map_or(0, |f| f.c_feed.len());
+                    m.steps[0].coef.len() + m.q.len() + feed
                 }
-                Kind::Dense(d) => d.a.len() + d.b.len() + d.c.len() + d.x.len(),
+                Kind::Dense(d) => d.steps[0].1.len() + d.c.len() + d.x.len(),
             })
             .sum();
         8 * f64s
@@ -1315,7 +1459,7 @@ impl FastPropagator {
                     }
                 }
                 Kind::Dense(d) => {
-                    let n = d.x.len();
+                    let n = d.n();
                     f += 2 * n * (n + active) + 2 * n * u.outputs.len();
                 }
             }

@@ -5,21 +5,28 @@
 //! `q_j = mu_j q0_j + sum_i g_ij u_i` and, per output row `o`,
 //! `y_o = sum_j c_re_oj Re q_j + c_imn_oj Im q_j`.
 //!
-//! Memory layout: the modes are packed in chunks of [`LANES`], each coefficient of a chunk
-//! one SIMD vector (lane `l` is mode `LANES c + l`), the chunk's coefficients contiguous
-//! (`mu_re, mu_im, g_re[0], g_im[0], .., c_re[0], c_imn[0], ..`), so that a step reads one
-//! stream of coefficients and one of states. The last chunk is padded with modes whose
-//! coefficients are zero: they stay zero and add zero to every sum.
+//! Memory layout: the modes are packed in chunks of `L` lanes (the SIMD width of the
+//! instruction set, [`Isa::lanes`]), each coefficient of a chunk one SIMD vector (lane `l`
+//! is mode `L c + l`), the chunk's coefficients contiguous (`mu_re, mu_im, g_re[0],
+//! g_im[0], .., c_re[0], c_imn[0], ..`), so that a step reads one stream of coefficients and
+//! one of states. The last chunk is padded with modes whose coefficients are zero: they stay
+//! zero and add zero to every sum.
 //!
-//! The output sums run in the lanes and are combined in a fixed order at the end, so the
-//! result does not depend on the machine's vector width (element-wise IEEE operations), and
-//! [`outputs`] computes exactly what the fused [`step`] computes: outputs recomputed after a
-//! restore equal those of an uninterrupted run, bit for bit.
+//! The output sums run in the lanes and are combined in a fixed order at the end, and
+//! [`outputs`] evaluates exactly the expressions of the fused [`step`] (with the same
+//! fused or unfused multiply-adds), so outputs recomputed after a restore equal those of an
+//! uninterrupted run, bit for bit, on every instruction set. Between instruction sets the
+//! bits differ (lane count and FMA change the rounding); a process uses one (`simd`).
+//!
+//! A block fed by a dense subsystem adds that subsystem's contribution `c_feed x_F` to its
+//! output sums in the lanes too (the feeder's state packed like a column of [`combine_with`]),
+//! after the modes, in [`step`] and [`outputs`] alike.
+//!
+//! [`combine_with`] is the other inner loop: a linear combination of packed columns (the
+//! dense units' step `Phi x + Gamma u` and the pattern transforms), element-wise in the
+//! lanes, so each element is summed column by column in a fixed order.
 
-use wide::f64x4;
-
-/// Modes per chunk.
-pub const LANES: usize = 4;
+use super::simd::{Isa, Kernel, Ops, Packed, Token};
 
 /// Most active inputs and outputs per block with a specialised loop (the rig's units have up
 /// to 3 and 2); other shapes take the generic loop, which computes the same expressions.
@@ -31,19 +38,33 @@ pub struct Shape {
     pub modes: usize,
     pub inputs: usize,
     pub outputs: usize,
+    /// Modes per chunk (the instruction set's lanes).
+    pub lanes: usize,
 }
 
 impl Shape {
+    pub fn new(modes: usize, inputs: usize, outputs: usize, isa: Isa) -> Shape {
+        Shape {
+            modes,
+            inputs,
+            outputs,
+            lanes: isa.lanes(),
+        }
+    }
     pub fn chunks(&self) -> usize {
-        self.modes.div_ceil(LANES)
+        self.modes.div_ceil(self.lanes)
     }
     /// Coefficient vectors per chunk.
     pub fn stride(&self) -> usize {
         2 + 2 * self.inputs + 2 * self.outputs
     }
-    /// State vectors (re, im per chunk).
+    /// Doubles of a packed state (re, im vector per chunk).
     pub fn state_len(&self) -> usize {
-        2 * self.chunks()
+        2 * self.chunks() * self.lanes
+    }
+    /// Doubles of the packed coefficients.
+    pub fn coef_len(&self) -> usize {
+        self.chunks() * self.stride() * self.lanes
     }
     fn g(&self, i: usize) -> usize {
         2 + 2 * i
@@ -60,11 +81,13 @@ pub fn pack(
     mu: (&[f64], &[f64]),
     g: (&[Vec<f64>], &[Vec<f64>]),
     c: (&[Vec<f64>], &[Vec<f64>]),
-) -> Vec<f64x4> {
-    let mut out = vec![f64x4::ZERO; shape.chunks() * shape.stride()];
+) -> Packed {
+    let mut out = Packed::zeros(shape.coef_len());
+    let data = out.as_mut_slice();
+    let l = shape.lanes;
     let mut put = |slot: usize, src: &[f64]| {
         for (j, &v) in src.iter().enumerate().take(shape.modes) {
-            out[(j / LANES) * shape.stride() + slot].as_mut_array()[j % LANES] = v;
+            data[((j / l) * shape.stride() + slot) * l + j % l] = v;
         }
     };
     put(0, mu.0);
@@ -80,42 +103,239 @@ pub fn pack(
     out
 }
 
+/// A zero packed state.
+pub fn state(shape: Shape) -> Packed {
+    Packed::zeros(shape.state_len())
+}
+
 /// Mode `j` of a packed state: (re, im).
-pub fn get(q: &[f64x4], j: usize) -> (f64, f64) {
-    let (c, l) = (j / LANES, j % LANES);
-    (q[2 * c].as_array()[l], q[2 * c + 1].as_array()[l])
+pub fn get(shape: Shape, q: &Packed, j: usize) -> (f64, f64) {
+    let (l, q) = (shape.lanes, q.as_slice());
+    let at = 2 * (j / l) * l + j % l;
+    (q[at], q[at + l])
 }
 
 /// Sets mode `j` of a packed state.
-pub fn set(q: &mut [f64x4], j: usize, re: f64, im: f64) {
-    let (c, l) = (j / LANES, j % LANES);
-    q[2 * c].as_mut_array()[l] = re;
-    q[2 * c + 1].as_mut_array()[l] = im;
+pub fn set(shape: Shape, q: &mut Packed, j: usize, re: f64, im: f64) {
+    let (l, q) = (shape.lanes, q.as_mut_slice());
+    let at = 2 * (j / l) * l + j % l;
+    q[at] = re;
+    q[at + l] = im;
 }
 
-#[inline(always)]
-fn finish(acc: f64x4) -> f64 {
-    let a = acc.to_array();
-    (a[0] + a[1]) + (a[2] + a[3])
+/// Whether every mode (and the padding) of a packed state is finite.
+pub fn is_finite(q: &Packed) -> bool {
+    q.as_slice().iter().all(|v| v.is_finite())
+}
+
+/// The contribution of a feeding dense subsystem to a block's outputs: its state `x`
+/// packed (padded to whole vectors) and per output row the coefficients `c` laid out the
+/// same way (rows after each other).
+#[derive(Clone, Copy, Debug)]
+pub struct Feed<'a> {
+    pub c: &'a [f64],
+    pub x: &'a [f64],
 }
 
 /// The outputs of the packed state `q`, in the order [`step`] sums them.
-pub fn outputs(shape: Shape, coef: &[f64x4], q: &[f64x4], y: &mut [f64]) {
-    let s = shape.stride();
-    for (o, yo) in y.iter_mut().enumerate().take(shape.outputs) {
-        let mut acc = f64x4::ZERO;
-        for (k, x) in coef.chunks_exact(s).zip(q.chunks_exact(2)) {
-            acc += k[shape.c(o)] * x[0] + k[shape.c(o) + 1] * x[1];
-        }
-        *yo = finish(acc);
+pub fn outputs(
+    simd: Token,
+    shape: Shape,
+    coef: &Packed,
+    q: &Packed,
+    feed: Option<Feed>,
+    y: &mut [f64],
+) {
+    struct Run<'a> {
+        shape: Shape,
+        coef: &'a [f64],
+        q: &'a [f64],
+        feed: Option<Feed<'a>>,
+        y: &'a mut [f64],
     }
+    impl Kernel for Run<'_> {
+        type Output = ();
+        #[inline(always)]
+        fn run<O: Ops>(self, o: O) {
+            outputs_with(o, self.shape, self.coef, self.q, self.feed, self.y)
+        }
+    }
+    check(simd, shape, coef, q);
+    simd.run(Run {
+        shape,
+        coef: coef.as_slice(),
+        q: q.as_slice(),
+        feed,
+        y,
+    })
 }
 
 /// Steps the block from `q0` into `q` with the inputs `u` held and writes its outputs into
 /// `y`. Inputs that are zero are skipped (the excess is zero until a grid saturates).
-pub fn step(shape: Shape, coef: &[f64x4], u: &[f64], q0: &[f64x4], q: &mut [f64x4], y: &mut [f64]) {
-    debug_assert_eq!(u.len(), shape.inputs);
-    debug_assert_eq!(y.len(), shape.outputs);
+/// (The propagator runs [`step_with`] for all its units in one SIMD context.)
+#[cfg(test)]
+#[allow(clippy::too_many_arguments)]
+pub fn step(
+    simd: Token,
+    shape: Shape,
+    coef: &Packed,
+    u: &[f64],
+    q0: &Packed,
+    q: &mut Packed,
+    feed: Option<Feed>,
+    y: &mut [f64],
+) {
+    struct Run<'a> {
+        shape: Shape,
+        coef: &'a [f64],
+        u: &'a [f64],
+        q0: &'a [f64],
+        q: &'a mut [f64],
+        feed: Option<Feed<'a>>,
+        y: &'a mut [f64],
+    }
+    impl Kernel for Run<'_> {
+        type Output = ();
+        #[inline(always)]
+        fn run<O: Ops>(self, o: O) {
+            step_with(
+                o, self.shape, self.coef, self.u, self.q0, self.q, self.feed, self.y,
+            )
+        }
+    }
+    check(simd, shape, coef, q0);
+    assert_eq!(q.len(), shape.state_len());
+    simd.run(Run {
+        shape,
+        coef: coef.as_slice(),
+        u,
+        q0: q0.as_slice(),
+        q: q.as_mut_slice(),
+        feed,
+        y,
+    })
+}
+
+/// `out = sum_j w_j col_j` over the packed columns `cols` (each `out.len()` long, a whole
+/// number of vectors) and the weights `w` then `w2` (a dense step: the state, then the
+/// inputs), each element summed in column order. Runs in the caller's SIMD context.
+#[inline(always)]
+pub(crate) fn combine_with<O: Ops>(o: O, cols: &[f64], w: &[f64], w2: &[f64], out: &mut [f64]) {
+    // Up to four vectors (the rig's 7-state feeders, the 12-element pattern transforms) the
+    // sums stay in registers; a longer column accumulates in `out` itself.
+    match out.len() / O::LANES {
+        0 => {}
+        1 => combine_fixed::<O, 1>(o, cols, w, w2, out),
+        2 => combine_fixed::<O, 2>(o, cols, w, w2, out),
+        3 => combine_fixed::<O, 3>(o, cols, w, w2, out),
+        4 => combine_fixed::<O, 4>(o, cols, w, w2, out),
+        _ => {
+            let rows = out.len();
+            let out = O::vectors_mut(out);
+            for z in out.iter_mut() {
+                *z = o.splat(0.0);
+            }
+            for (col, &wj) in cols.chunks_exact(rows).zip(w.iter().chain(w2)) {
+                let wj = o.splat(wj);
+                for (z, &a) in out.iter_mut().zip(O::vectors(col)) {
+                    *z = o.mul_add(a, wj, *z);
+                }
+            }
+        }
+    }
+}
+
+#[inline(always)]
+fn combine_fixed<O: Ops, const R: usize>(
+    o: O,
+    cols: &[f64],
+    w: &[f64],
+    w2: &[f64],
+    out: &mut [f64],
+) {
+    let mut acc = [o.splat(0.0); R];
+    let cols = O::vectors(cols);
+    for (col, &wj) in cols.chunks_exact(R).zip(w.iter().chain(w2)) {
+        let wj = o.splat(wj);
+        for (z, &a) in acc.iter_mut().zip(col) {
+            *z = o.mul_add(a, wj, *z);
+        }
+    }
+    O::vectors_mut(out).copy_from_slice(&acc);
+}
+
+fn check(simd: Token, shape: Shape, coef: &Packed, q: &Packed) {
+    assert_eq!(shape.lanes, simd.isa().lanes(), "packed for another width");
+    assert_eq!(coef.len(), shape.coef_len());
+    assert_eq!(q.len(), shape.state_len());
+}
+
+/// [`outputs`] in the caller's SIMD context.
+#[inline(always)]
+pub(crate) fn outputs_with<O: Ops>(
+    o: O,
+    shape: Shape,
+    coef: &[f64],
+    q: &[f64],
+    feed: Option<Feed>,
+    y: &mut [f64],
+) {
+    debug_assert_eq!(shape.lanes, O::LANES);
+    assert_eq!(y.len(), shape.outputs);
+    let s = shape.stride();
+    let (coef, q) = (O::vectors(coef), O::vectors(q));
+    for (r, yr) in y.iter_mut().enumerate() {
+        let c = shape.c(r);
+        let mut acc = [o.splat(0.0)];
+        for (k, x) in coef.chunks_exact(s).zip(q.chunks_exact(2)) {
+            acc[0] = o.add(acc[0], row(o, k[c], k[c + 1], x[0], x[1]));
+        }
+        if let Some(f) = feed {
+            let stride = f.x.len();
+            add_feed(o, &mut acc, &f.c[r * stride..(r + 1) * stride], f.x);
+        }
+        *yr = o.sum(acc[0]);
+    }
+}
+
+/// Adds each output row's feeder term `c_feed x_F` to its lane sums (`c` the rows of the
+/// accumulators `acc`, one after the other).
+#[inline(always)]
+fn add_feed<O: Ops>(o: O, acc: &mut [O::V], c: &[f64], x: &[f64]) {
+    let x = O::vectors(x);
+    let c = O::vectors(c);
+    if x.is_empty() {
+        return;
+    }
+    for (a, row) in acc.iter_mut().zip(c.chunks_exact(x.len())) {
+        for (&cj, &xj) in row.iter().zip(x) {
+            *a = o.mul_add(cj, xj, *a);
+        }
+    }
+}
+
+/// One chunk's term of an output row: `c_re Re q + c_imn Im q`.
+#[inline(always)]
+fn row<O: Ops>(o: O, c_re: O::V, c_imn: O::V, re: O::V, im: O::V) -> O::V {
+    o.mul_add(c_re, re, o.mul(c_imn, im))
+}
+
+/// [`step`] in the caller's SIMD context.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn step_with<O: Ops>(
+    o: O,
+    shape: Shape,
+    coef: &[f64],
+    u: &[f64],
+    q0: &[f64],
+    q: &mut [f64],
+    feed: Option<Feed>,
+    y: &mut [f64],
+) {
+    debug_assert_eq!(shape.lanes, O::LANES);
+    assert_eq!(u.len(), shape.inputs);
+    assert_eq!(y.len(), shape.outputs);
     let mut active = [0usize; MAX_FIXED_IN];
     let mut n = 0;
     for (i, &ui) in u.iter().enumerate() {
@@ -126,16 +346,17 @@ pub fn step(shape: Shape, coef: &[f64x4], u: &[f64], q0: &[f64x4], q: &mut [f64x
             n += 1;
         }
     }
+    let (coef, q0, q) = (O::vectors(coef), O::vectors(q0), O::vectors_mut(q));
     macro_rules! fixed {
         ($($na:literal, $no:literal);*) => {
             match (n, shape.outputs) {
                 $(($na, $no) => {
-                    let g: [(usize, f64x4); $na] =
-                        std::array::from_fn(|t| (shape.g(active[t]), f64x4::splat(u[active[t]])));
+                    let g: [(usize, O::V); $na] =
+                        std::array::from_fn(|t| (shape.g(active[t]), o.splat(u[active[t]])));
                     let out: &mut [f64; $no] = y.try_into().expect("length matched");
-                    step_fixed::<$na, $no>(shape, coef, &g, q0, q, out)
+                    step_fixed::<O, $na, $no>(o, shape, coef, &g, q0, q, feed, out)
                 })*
-                _ => step_generic(shape, coef, u, q0, q, y),
+                _ => step_generic(o, shape, coef, u, q0, q, feed, y),
             }
         };
     }
@@ -143,45 +364,51 @@ pub fn step(shape: Shape, coef: &[f64x4], u: &[f64], q0: &[f64x4], q: &mut [f64x
     fixed!(0, 0; 1, 0; 2, 0; 3, 0; 0, 1; 1, 1; 2, 1; 3, 1; 0, 2; 1, 2; 2, 2; 3, 2)
 }
 
-/// One chunk: the stepped state.
+/// One chunk: the stepped state, `mu q0 + sum g u`.
 #[inline(always)]
-fn advance(k: &[f64x4], x: &[f64x4], g: &[(usize, f64x4)]) -> (f64x4, f64x4) {
+fn advance<O: Ops>(o: O, k: &[O::V], x: &[O::V], g: &[(usize, O::V)]) -> (O::V, O::V) {
     let (xr, xi) = (x[0], x[1]);
     let (mr, mi) = (k[0], k[1]);
-    let mut nr = mr * xr - mi * xi;
-    let mut ni = mr * xi + mi * xr;
+    let mut nr = o.neg_mul_add(mi, xi, o.mul(mr, xr));
+    let mut ni = o.mul_add(mr, xi, o.mul(mi, xr));
     for &(slot, u) in g {
-        nr += k[slot] * u;
-        ni += k[slot + 1] * u;
+        nr = o.mul_add(k[slot], u, nr);
+        ni = o.mul_add(k[slot + 1], u, ni);
     }
     (nr, ni)
 }
 
 #[inline(always)]
-fn step_fixed<const NA: usize, const NO: usize>(
+#[allow(clippy::too_many_arguments)]
+fn step_fixed<O: Ops, const NA: usize, const NO: usize>(
+    o: O,
     shape: Shape,
-    coef: &[f64x4],
-    g: &[(usize, f64x4); NA],
-    q0: &[f64x4],
-    q: &mut [f64x4],
+    coef: &[O::V],
+    g: &[(usize, O::V); NA],
+    q0: &[O::V],
+    q: &mut [O::V],
+    feed: Option<Feed>,
     y: &mut [f64; NO],
 ) {
-    let c: [usize; NO] = std::array::from_fn(|o| shape.c(o));
-    let mut acc = [f64x4::ZERO; NO];
+    let c: [usize; NO] = std::array::from_fn(|r| shape.c(r));
+    let mut acc = [o.splat(0.0); NO];
     for ((k, x), z) in coef
         .chunks_exact(shape.stride())
         .zip(q0.chunks_exact(2))
         .zip(q.chunks_exact_mut(2))
     {
-        let (nr, ni) = advance(k, x, g);
+        let (nr, ni) = advance(o, k, x, g);
         z[0] = nr;
         z[1] = ni;
         for (a, &co) in acc.iter_mut().zip(&c) {
-            *a += k[co] * nr + k[co + 1] * ni;
+            *a = o.add(*a, row(o, k[co], k[co + 1], nr, ni));
         }
     }
-    for o in 0..NO {
-        y[o] = finish(acc[o]);
+    if let Some(f) = feed {
+        add_feed(o, &mut acc, f.c, f.x);
+    }
+    for r in 0..NO {
+        y[r] = o.sum(acc[r]);
     }
 }
 
@@ -190,20 +417,24 @@ fn step_fixed<const NA: usize, const NO: usize>(
 const MAX_GENERIC_OUT: usize = 32;
 
 /// Any number of inputs and outputs: the same expressions, in loops of run-time length.
-fn step_generic(
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn step_generic<O: Ops>(
+    o: O,
     shape: Shape,
-    coef: &[f64x4],
+    coef: &[O::V],
     u: &[f64],
-    q0: &[f64x4],
-    q: &mut [f64x4],
+    q0: &[O::V],
+    q: &mut [O::V],
+    feed: Option<Feed>,
     y: &mut [f64],
 ) {
-    let g: Vec<(usize, f64x4)> = (0..shape.inputs)
+    let g: Vec<(usize, O::V)> = (0..shape.inputs)
         .filter(|&i| u[i] != 0.0)
-        .map(|i| (shape.g(i), f64x4::splat(u[i])))
+        .map(|i| (shape.g(i), o.splat(u[i])))
         .collect();
     let fused = shape.outputs <= MAX_GENERIC_OUT;
-    let mut acc = [f64x4::ZERO; MAX_GENERIC_OUT];
+    let mut acc = [o.splat(0.0); MAX_GENERIC_OUT];
     let acc = &mut acc[..shape.outputs.min(MAX_GENERIC_OUT)];
     let c0 = shape.c(0);
     for ((k, x), z) in coef
@@ -211,21 +442,24 @@ fn step_generic(
         .zip(q0.chunks_exact(2))
         .zip(q.chunks_exact_mut(2))
     {
-        let (nr, ni) = advance(k, x, &g);
+        let (nr, ni) = advance(o, k, x, &g);
         z[0] = nr;
         z[1] = ni;
         if fused {
             for (a, c) in acc.iter_mut().zip(k[c0..].chunks_exact(2)) {
-                *a += c[0] * nr + c[1] * ni;
+                *a = o.add(*a, row(o, c[0], c[1], nr, ni));
             }
         }
     }
     if fused {
+        if let Some(f) = feed {
+            add_feed(o, acc, f.c, f.x);
+        }
         for (yo, a) in y.iter_mut().zip(acc.iter()) {
-            *yo = finish(*a);
+            *yo = o.sum(*a);
         }
     } else {
-        outputs(shape, coef, q, y);
+        outputs_with(o, shape, O::flat(coef), O::flat(q), feed, y);
     }
 }
 
@@ -247,63 +481,200 @@ mod tests {
             .collect()
     }
 
-    /// The fused step against the plain complex formula, and its outputs bit-identical to
-    /// `outputs` of the new state, for every specialised shape, the generic one, zero inputs
-    /// and partial chunks.
+    /// `a b + c` as the level computes it: one rounding with FMA, two without.
+    fn mul_add(isa: Isa, a: f64, b: f64, c: f64) -> f64 {
+        if isa.fused() {
+            a.mul_add(b, c)
+        } else {
+            a * b + c
+        }
+    }
+
+    /// The sum of lanes in the level's fixed order.
+    fn lane_sum(isa: Isa, a: &[f64]) -> f64 {
+        if isa == Isa::Sse2 {
+            (a[0] + a[1]) + (a[2] + a[3])
+        } else {
+            // Written out, not through `fold_halves`, to check that too.
+            let h: Vec<f64> = (0..a.len() / 2)
+                .map(|i| a[i] + a[i + a.len() / 2])
+                .collect();
+            if h.len() == 4 {
+                (h[0] + h[2]) + (h[1] + h[3])
+            } else {
+                h[0] + h[1]
+            }
+        }
+    }
+
+    /// On every level this CPU runs, for every specialised shape, the generic one, zero
+    /// inputs and partial chunks: the fused step equals, bit for bit, the scalar expressions
+    /// the module documents (fused where the level fuses, lane sums in the level's order),
+    /// it is close to the plain complex formula, the padding stays zero, and `outputs` of
+    /// the new state reproduces the step's outputs bit for bit.
     #[test]
-    fn fused_step_matches_the_formula_and_the_output_sums() {
-        for m in [0, 1, 3, 4, 5, 39, 40] {
-            for ni in 0..=4 {
-                for no in [0, 1, 2, 3, 33] {
-                    for zero_first in [false, true] {
-                        let v = |k: u64| numbers(m, 100 * k + 7);
-                        let (mu_re, mu_im, q0_re, q0_im) = (v(1), v(2), v(3), v(4));
-                        let g_re: Vec<Vec<f64>> = (0..ni).map(|i| v(10 + i as u64)).collect();
-                        let g_im: Vec<Vec<f64>> = (0..ni).map(|i| v(20 + i as u64)).collect();
-                        let c_re: Vec<Vec<f64>> = (0..no).map(|o| v(30 + o as u64)).collect();
-                        let c_imn: Vec<Vec<f64>> = (0..no).map(|o| v(40 + o as u64)).collect();
-                        let mut u = numbers(ni, 99);
-                        if zero_first && ni > 0 {
-                            u[0] = 0.0;
-                        }
-                        let shape = Shape {
-                            modes: m,
-                            inputs: ni,
-                            outputs: no,
-                        };
-                        let coef = pack(shape, (&mu_re, &mu_im), (&g_re, &g_im), (&c_re, &c_imn));
-                        let mut q0 = vec![f64x4::ZERO; shape.state_len()];
-                        for j in 0..m {
-                            set(&mut q0, j, q0_re[j], q0_im[j]);
-                        }
-                        let mut q = vec![f64x4::ZERO; shape.state_len()];
-                        let mut y = vec![0.0; no];
-                        step(shape, &coef, &u, &q0, &mut q, &mut y);
-                        for j in 0..m {
-                            let mut z = Complex64::new(mu_re[j], mu_im[j])
-                                * Complex64::new(q0_re[j], q0_im[j]);
-                            for i in 0..ni {
-                                z += Complex64::new(g_re[i][j], g_im[i][j]) * u[i];
+    fn fused_step_matches_the_formula_and_the_output_sums_on_every_level() {
+        let levels = Isa::available();
+        assert!(levels.contains(&Isa::Sse2));
+        for isa in levels {
+            let simd = isa.token().expect("available");
+            for m in [0, 1, 3, 4, 5, 8, 9, 39, 40] {
+                for ni in 0..=4 {
+                    for no in [0, 1, 2, 3, 33] {
+                        for zero_first in [false, true] {
+                            for nf in [0, 3, 7, 9] {
+                                check_block(isa, simd, m, (ni, no, nf), zero_first);
                             }
-                            let (re, im) = get(&q, j);
-                            assert!((z.re - re).abs() < 1e-14 && (z.im - im).abs() < 1e-14);
-                        }
-                        for j in m..LANES * shape.chunks() {
-                            assert_eq!(get(&q, j), (0.0, 0.0), "padding stays zero");
-                        }
-                        let mut y2 = vec![0.0; no];
-                        outputs(shape, &coef, &q, &mut y2);
-                        for o in 0..no {
-                            let direct: f64 = (0..m)
-                                .map(|j| {
-                                    let (re, im) = get(&q, j);
-                                    c_re[o][j] * re + c_imn[o][j] * im
-                                })
-                                .sum();
-                            assert!((direct - y[o]).abs() < 1e-12 * (1.0 + m as f64));
-                            assert_eq!(y[o].to_bits(), y2[o].to_bits());
                         }
                     }
+                }
+            }
+        }
+    }
+
+    /// A block of `m` modes, `ni` inputs, `no` outputs and a feeder of `nf` states.
+    fn check_block(
+        isa: Isa,
+        simd: Token,
+        m: usize,
+        sizes: (usize, usize, usize),
+        zero_first: bool,
+    ) {
+        let (ni, no, nf) = sizes;
+        let lanes = isa.lanes();
+        let rows_f = nf.div_ceil(lanes) * lanes;
+        let mut xf = Packed::zeros(rows_f);
+        xf.as_mut_slice()[..nf].copy_from_slice(&numbers(nf, 5));
+        let mut cf = Packed::zeros(no * rows_f);
+        for o in 0..no {
+            cf.as_mut_slice()[o * rows_f..o * rows_f + nf]
+                .copy_from_slice(&numbers(nf, 50 + o as u64));
+        }
+        let feed = (nf > 0).then(|| Feed {
+            c: cf.as_slice(),
+            x: xf.as_slice(),
+        });
+        let v = |k: u64| numbers(m, 100 * k + 7);
+        let (mu_re, mu_im, q0_re, q0_im) = (v(1), v(2), v(3), v(4));
+        let g_re: Vec<Vec<f64>> = (0..ni).map(|i| v(10 + i as u64)).collect();
+        let g_im: Vec<Vec<f64>> = (0..ni).map(|i| v(20 + i as u64)).collect();
+        let c_re: Vec<Vec<f64>> = (0..no).map(|o| v(30 + o as u64)).collect();
+        let c_imn: Vec<Vec<f64>> = (0..no).map(|o| v(40 + o as u64)).collect();
+        let mut u = numbers(ni, 99);
+        if zero_first && ni > 0 {
+            u[0] = 0.0;
+        }
+        let shape = Shape::new(m, ni, no, isa);
+        let coef = pack(shape, (&mu_re, &mu_im), (&g_re, &g_im), (&c_re, &c_imn));
+        let mut q0 = state(shape);
+        for j in 0..m {
+            set(shape, &mut q0, j, q0_re[j], q0_im[j]);
+        }
+        let mut q = state(shape);
+        let mut y = vec![0.0; no];
+        step(simd, shape, &coef, &u, &q0, &mut q, feed, &mut y);
+        let mut expected = Vec::new();
+        for j in 0..m {
+            let (mr, mi, xr, xi) = (mu_re[j], mu_im[j], q0_re[j], q0_im[j]);
+            let mut re = mul_add(isa, -mi, xi, mr * xr);
+            let mut im = mul_add(isa, mr, xi, mi * xr);
+            let mut z = Complex64::new(mr, mi) * Complex64::new(xr, xi);
+            for i in 0..ni {
+                if u[i] != 0.0 {
+                    re = mul_add(isa, g_re[i][j], u[i], re);
+                    im = mul_add(isa, g_im[i][j], u[i], im);
+                }
+                z += Complex64::new(g_re[i][j], g_im[i][j]) * u[i];
+            }
+            let got = get(shape, &q, j);
+            assert_eq!(
+                (got.0.to_bits(), got.1.to_bits()),
+                (re.to_bits(), im.to_bits())
+            );
+            assert!((z.re - re).abs() < 1e-14 && (z.im - im).abs() < 1e-14);
+            expected.push((re, im));
+        }
+        for j in m..shape.lanes * shape.chunks() {
+            assert_eq!(get(shape, &q, j), (0.0, 0.0), "padding stays zero");
+        }
+        let mut y2 = vec![0.0; no];
+        outputs(simd, shape, &coef, &q, feed, &mut y2);
+        for o in 0..no {
+            let mut lanes = vec![0.0; shape.lanes];
+            for (j, &(re, im)) in expected.iter().enumerate() {
+                lanes[j % shape.lanes] += mul_add(isa, c_re[o][j], re, c_imn[o][j] * im);
+            }
+            let (c, x) = (&cf.as_slice()[o * rows_f..(o + 1) * rows_f], xf.as_slice());
+            for i in 0..rows_f {
+                lanes[i % shape.lanes] = mul_add(isa, c[i], x[i], lanes[i % shape.lanes]);
+            }
+            let sum = lane_sum(isa, &lanes);
+            let direct: f64 = expected
+                .iter()
+                .enumerate()
+                .map(|(j, &(re, im))| c_re[o][j] * re + c_imn[o][j] * im)
+                .sum::<f64>()
+                + (0..nf).map(|i| c[i] * x[i]).sum::<f64>();
+            assert_eq!(
+                y[o].to_bits(),
+                sum.to_bits(),
+                "{isa:?} m {m} in {ni} out {no}"
+            );
+            assert!((direct - y[o]).abs() < 1e-12 * (1.0 + m as f64));
+            assert_eq!(y[o].to_bits(), y2[o].to_bits());
+        }
+    }
+}
+
+#[cfg(test)]
+mod combine_tests {
+    use super::*;
+    use crate::plant::simd::Kernel;
+
+    struct Combine<'a>(&'a [f64], &'a [f64], &'a [f64], &'a mut [f64]);
+    impl Kernel for Combine<'_> {
+        type Output = ();
+        fn run<O: Ops>(self, o: O) {
+            combine_with(o, self.0, self.1, self.2, self.3)
+        }
+    }
+
+    /// Each element of a combination of columns is the column-ordered sum, with the level's
+    /// multiply-add, bit for bit; padding rows stay zero.
+    #[test]
+    fn combine_sums_each_element_in_column_order_on_every_level() {
+        for isa in Isa::available() {
+            let l = isa.lanes();
+            for (n, nw, nw2) in [(1usize, 1, 0), (7, 7, 1), (12, 12, 0), (9, 3, 4), (0, 2, 2)] {
+                let rows = n.div_ceil(l) * l;
+                let mut cols = Packed::zeros(rows * (nw + nw2));
+                for j in 0..nw + nw2 {
+                    for i in 0..n {
+                        cols.as_mut_slice()[j * rows + i] =
+                            ((i * 7 + j * 3) % 11) as f64 / 3.0 - 1.7;
+                    }
+                }
+                let w: Vec<f64> = (0..nw).map(|j| 0.3 * j as f64 - 0.77).collect();
+                let w2: Vec<f64> = (0..nw2).map(|j| 1.1 - 0.29 * j as f64).collect();
+                let mut out = Packed::zeros(rows);
+                out.fill(f64::NAN);
+                let token = isa.token().unwrap();
+                token.run(Combine(cols.as_slice(), &w, &w2, out.as_mut_slice()));
+                for i in 0..rows {
+                    let mut e = 0.0f64;
+                    for (j, &wj) in w.iter().chain(&w2).enumerate() {
+                        let a = cols.as_slice()[j * rows + i];
+                        e = if isa.fused() {
+                            a.mul_add(wj, e)
+                        } else {
+                            a * wj + e
+                        };
+                    }
+                    assert_eq!(
+                        out.as_slice()[i].to_bits(),
+                        e.to_bits(),
+                        "{isa:?} n {n} row {i}"
+                    );
                 }
             }
         }

@@ -7,6 +7,7 @@ pub mod initial;
 mod kernel;
 pub mod noise;
 pub mod sim;
+pub mod simd;
 
 pub use config::{PlantConfig, Propagation};
 pub use sim::{Plant, PlantState};

@@ -12,6 +12,7 @@ use super::exact::Propagator;
 use super::fast::{FastPropagator, UnitInfo};
 use super::initial::{initial_state, initial_state_fast};
 use super::noise::Noise;
+use super::simd::Isa;
 use crate::rig::modal::{mic_basis, CONTROLLED};
 use crate::rig::network::{self, Network};
 use crate::rig::params::{N_SPEAKERS, N_TUBES};
@@ -84,16 +85,27 @@ fn index(names: &[String], name: &str) -> Result<usize, String> {
 }
 
 impl Plant {
-    /// Builds the plant (network, decomposition, discretisation, initial state).
+    /// Builds the plant (network, decomposition, discretisation, initial state), its fast
+    /// propagation with this process's instruction set ([`Isa::selected`]).
     pub fn new(cfg: PlantConfig) -> Result<Self, String> {
+        Self::with_isa(cfg, Isa::selected())
+    }
+
+    /// Like [`new`](Self::new) with a given instruction set for the fast propagation (to
+    /// compare the sets in one process; everything else should use `new`, so that every
+    /// plant of a machine computes the same bits). An error if the CPU lacks the set.
+    pub fn with_isa(cfg: PlantConfig, isa: Isa) -> Result<Self, String> {
         cfg.validate()?;
+        if !isa.is_available() {
+            return Err(format!("this CPU does not run {}", isa.name()));
+        }
         let net: Network = network::build(&cfg.rig, cfg.rig.speakers.gain)?;
         let reference = || -> Result<Engine, String> {
             Ok(Engine::Reference(Box::new(Reference::new(&cfg, &net)?)))
         };
         let engine = match cfg.propagation {
             Propagation::Reference => reference()?,
-            Propagation::Fast => match FastPropagator::new(&net, cfg.internal_dt()) {
+            Propagation::Fast => match FastPropagator::with_isa(&net, cfg.internal_dt(), isa) {
                 Ok(mut fast) => {
                     initial_state_fast(&cfg, &mut fast)?;
                     Engine::Fast(Box::new(fast))
@@ -129,6 +141,14 @@ impl Plant {
         match self.engine {
             Engine::Reference(_) => Propagation::Reference,
             Engine::Fast(_) => Propagation::Fast,
+        }
+    }
+
+    /// The instruction set of the fast propagation (`None` for the reference).
+    pub fn isa(&self) -> Option<Isa> {
+        match &self.engine {
+            Engine::Fast(f) => Some(f.isa()),
+            Engine::Reference(_) => None,
         }
     }
 

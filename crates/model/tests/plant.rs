@@ -1,6 +1,7 @@
 //! The time-domain plant against the eigenvalues, its own refinement, and its contracts.
 
 use nalgebra::DVector;
+use rijke_model::plant::simd::Isa;
 use rijke_model::plant::{Plant, PlantConfig};
 use rijke_model::rig::analysis::{eigen_rows, half_wave_family};
 use rijke_model::rig::modal::{mic_basis, Azimuthal};
@@ -158,21 +159,74 @@ fn saturated_regime_converges_with_finer_internal_steps() {
     );
 }
 
+/// On every instruction set: a plant restored from a snapshot (through JSON) continues bit
+/// for bit like the uninterrupted one, outputs and state (the outputs recomputed after the
+/// restore equal the step's sums).
 #[test]
 fn state_restore_continues_bit_identically() {
-    let mut a = Plant::new(PlantConfig::default()).unwrap();
-    for _ in 0..2000 {
-        a.step(&[0.1, -0.2, 0.0, 0.3, 0.0, 0.05], H).unwrap();
-    }
-    let snap = a.state();
-    let json = serde_json::to_string(&snap).unwrap();
-    let mut b = Plant::new(PlantConfig::default()).unwrap();
-    b.restore(&serde_json::from_str(&json).unwrap()).unwrap();
-    for k in 0..500 {
-        let v = [0.01 * k as f64, 0.0, 0.0, 0.0, -0.2, 0.0];
-        a.step(&v, H).unwrap();
-        b.step(&v, H).unwrap();
+    for isa in Isa::available() {
+        let mut a = Plant::with_isa(PlantConfig::default(), isa).unwrap();
+        assert_eq!(a.isa(), Some(isa));
+        for _ in 0..2000 {
+            a.step(&[0.1, -0.2, 0.0, 0.3, 0.0, 0.05], H).unwrap();
+        }
+        let snap = a.state();
+        let json = serde_json::to_string(&snap).unwrap();
+        let mut b = Plant::with_isa(PlantConfig::default(), isa).unwrap();
+        b.restore(&serde_json::from_str(&json).unwrap()).unwrap();
         assert_eq!(a.p_mic().map(f64::to_bits), b.p_mic().map(f64::to_bits));
+        assert_eq!(a.u_us().map(f64::to_bits), b.u_us().map(f64::to_bits));
+        for k in 0..500 {
+            let v = [0.01 * k as f64, 0.0, 0.0, 0.0, -0.2, 0.0];
+            a.step(&v, H).unwrap();
+            b.step(&v, H).unwrap();
+            assert_eq!(
+                a.p_mic().map(f64::to_bits),
+                b.p_mic().map(f64::to_bits),
+                "{isa:?}"
+            );
+        }
+        assert_eq!(a.state(), b.state(), "{isa:?}");
+    }
+}
+
+/// The selected instruction set is the best available one unless `RIJKE_SIMD` asks for
+/// another, and every plant of the process uses it (checked in child processes of this test
+/// binary, as the choice is made once per process).
+#[test]
+fn rijke_simd_selects_the_instruction_set_of_every_plant() {
+    const NAME: &str = "rijke_simd_selects_the_instruction_set_of_every_plant";
+    if let Ok(expect) = std::env::var("RIJKE_SIMD_EXPECT") {
+        assert_eq!(Isa::selected().name(), expect);
+        let p = Plant::new(PlantConfig::default()).unwrap();
+        assert_eq!(p.isa().map(Isa::name), Some(expect.as_str()));
+        return;
+    }
+    if std::env::var("RIJKE_SIMD").is_err() {
+        assert_eq!(Isa::selected(), Isa::best());
+    }
+    for request in [
+        None,
+        Some("sse2"),
+        Some("avx2"),
+        Some("AVX512"),
+        Some("bogus"),
+    ] {
+        let expect = Isa::choose(request);
+        let mut cmd = std::process::Command::new(std::env::current_exe().unwrap());
+        cmd.args(["--exact", NAME, "--test-threads=1"])
+            .env("RIJKE_SIMD_EXPECT", expect.name());
+        match request {
+            Some(r) => cmd.env("RIJKE_SIMD", r),
+            None => cmd.env_remove("RIJKE_SIMD"),
+        };
+        let out = cmd.output().unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success() && stdout.contains("1 passed"),
+            "{request:?} -> {expect:?}: {stdout}{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
     }
 }
 
@@ -281,18 +335,19 @@ fn bad_configuration_and_inputs_are_reported() {
 /// internal steps (restored from a snapshot) or the reference propagation.
 #[test]
 fn a_failed_step_leaves_the_plant_unchanged() {
-    for (propagation, h) in [
-        (Propagation::Fast, H),
-        (Propagation::Fast, 3.0 * H),
-        (Propagation::Fast, 1.5 * H),
-        (Propagation::Reference, H),
-    ] {
-        let mut p = Plant::new(PlantConfig {
+    let mut cases = vec![(Propagation::Reference, H, Isa::selected())];
+    for isa in Isa::available() {
+        for h in [H, 3.0 * H, 1.5 * H] {
+            cases.push((Propagation::Fast, h, isa));
+        }
+    }
+    for (propagation, h, isa) in cases {
+        let cfg = PlantConfig {
             propagation,
             noise_rms: 0.01,
             ..PlantConfig::default()
-        })
-        .unwrap();
+        };
+        let mut p = Plant::with_isa(cfg.clone(), isa).unwrap();
         let v1 = [0.1, -0.2, 0.3, 0.0, 0.05, -0.1];
         for _ in 0..10 {
             p.step(&v1, H).unwrap();
@@ -312,15 +367,10 @@ fn a_failed_step_leaves_the_plant_unchanged() {
         let after = bits(&p);
         assert_eq!(
             after, before,
-            "{propagation:?}, h = {h}: the failed step changed the plant"
+            "{propagation:?} {isa:?}, h = {h}: the failed step changed the plant"
         );
         // Back to a normal state: it continues like a plant that never failed.
-        let mut normal = Plant::new(PlantConfig {
-            propagation,
-            noise_rms: 0.01,
-            ..PlantConfig::default()
-        })
-        .unwrap();
+        let mut normal = Plant::with_isa(cfg, isa).unwrap();
         for _ in 0..10 {
             normal.step(&v1, H).unwrap();
         }
@@ -329,7 +379,11 @@ fn a_failed_step_leaves_the_plant_unchanged() {
             p.step(&v1, h).unwrap();
             normal.step(&v1, h).unwrap();
         }
-        assert_eq!(p.state(), normal.state(), "{propagation:?}, h = {h}");
+        assert_eq!(
+            p.state(),
+            normal.state(),
+            "{propagation:?} {isa:?}, h = {h}"
+        );
         assert_eq!(p.p_mic(), normal.p_mic());
     }
 }
@@ -375,10 +429,10 @@ fn fast_propagation_matches_the_reference_in_the_linear_regime() {
         noise_rms: 1e-3,
         ..PlantConfig::default()
     };
-    let mut fast = Plant::new(cfg.clone()).unwrap();
-    let mut refp = Plant::new(reference(&cfg)).unwrap();
+    let fast = Plant::new(cfg.clone()).unwrap();
+    let refp0 = Plant::new(reference(&cfg)).unwrap();
     assert_eq!(fast.propagation(), Propagation::Fast);
-    assert_eq!(refp.propagation(), Propagation::Reference);
+    assert_eq!(refp0.propagation(), Propagation::Reference);
     let infos = fast.unit_info();
     let worst = infos
         .iter()
@@ -395,10 +449,57 @@ fn fast_propagation_matches_the_reference_in_the_linear_regime() {
         [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]
             .map(|j| 0.002 * (2.0 * std::f64::consts::PI * 500.0 * t + j).sin())
     };
-    let (rel, sat) = fast_vs_reference(&mut fast, &mut refp, (1.0 / H) as usize, volts);
-    println!("linear, 1 s with noise and voltages: max |p_fast - p_ref| / max |p_ref| = {rel:.3e}");
-    assert_eq!(sat, 0, "the run stays linear");
-    assert!(rel < 1e-9, "relative deviation {rel:e}");
+    for isa in Isa::available() {
+        let mut fast = Plant::with_isa(cfg.clone(), isa).unwrap();
+        let mut refp = refp0.clone();
+        let (rel, sat) = fast_vs_reference(&mut fast, &mut refp, (1.0 / H) as usize, volts);
+        println!(
+            "{}: linear, 1 s with noise and voltages: max |p_fast - p_ref| / max |p_ref| = {rel:.6e}",
+            isa.name()
+        );
+        assert_eq!(sat, 0, "the run stays linear");
+        assert!(rel < 1e-9, "{isa:?}: relative deviation {rel:e}");
+    }
+}
+
+/// The instruction sets differ only by rounding (FMA, lane count): 4 s with voltages, into
+/// the saturated limit cycle, every level against SSE2.
+#[test]
+fn instruction_sets_agree_to_rounding() {
+    let volts = |k: usize| {
+        let t = k as f64 * H;
+        [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]
+            .map(|j| 0.01 * (2.0 * std::f64::consts::PI * 530.0 * t + j).sin())
+    };
+    let run = |isa: Isa| {
+        let mut p = Plant::with_isa(PlantConfig::default(), isa).unwrap();
+        (0..(4.0 / H) as usize)
+            .map(|k| {
+                p.step(&volts(k), H).unwrap();
+                *p.p_mic()
+            })
+            .collect::<Vec<_>>()
+    };
+    let base = run(Isa::Sse2);
+    let scale = base.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(scale > 100.0, "into the limit cycle");
+    for isa in Isa::available() {
+        let p = run(isa);
+        let worst = p
+            .iter()
+            .flatten()
+            .zip(base.iter().flatten())
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        println!(
+            "{}: max |p - p_sse2| / max |p| over 4 s = {:.3e}",
+            isa.name(),
+            worst / scale
+        );
+        assert!(worst / scale < 1e-12, "{isa:?}: {:e}", worst / scale);
+        if isa == Isa::Sse2 {
+            assert_eq!(worst, 0.0, "deterministic");
+        }
+    }
 }
 
 #[test]
@@ -409,21 +510,26 @@ fn fast_propagation_matches_the_reference_when_saturated() {
     for _ in 0..(4.0 / H) as usize {
         refp.step(&[0.0; 6], H).unwrap();
     }
-    let mut fast = Plant::new(cfg.clone()).unwrap();
-    fast.import(&refp).unwrap();
-    let start = fast
-        .p_mic()
-        .iter()
-        .zip(refp.p_mic())
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
-    let (rel, sat) = fast_vs_reference(&mut fast, &mut refp, (0.2 / H) as usize, |_| [0.0; 6]);
-    println!(
-        "saturated, 0.2 s from t = 4 s: {sat} saturated steps, import deviation {start:.2e} Pa, \
-         max |p_fast - p_ref| / max |p_ref| = {rel:.3e}"
-    );
-    assert!(sat > 100, "the excess feedback is active");
-    assert!(rel < 1e-7, "relative deviation {rel:e}");
+    let refp0 = refp;
+    for isa in Isa::available() {
+        let mut refp = refp0.clone();
+        let mut fast = Plant::with_isa(cfg.clone(), isa).unwrap();
+        fast.import(&refp).unwrap();
+        let start = fast
+            .p_mic()
+            .iter()
+            .zip(refp.p_mic())
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let (rel, sat) = fast_vs_reference(&mut fast, &mut refp, (0.2 / H) as usize, |_| [0.0; 6]);
+        println!(
+            "{}: saturated, 0.2 s from t = 4 s: {sat} saturated steps, import deviation \
+             {start:.2e} Pa, max |p_fast - p_ref| / max |p_ref| = {rel:.6e}",
+            isa.name()
+        );
+        assert!(sat > 100, "the excess feedback is active");
+        assert!(rel < 1e-7, "{isa:?}: relative deviation {rel:e}");
+    }
 }
 
 /// Every state, also those no output sees (annulus modes no tube pattern couples to): from
@@ -446,20 +552,27 @@ fn fast_propagation_matches_the_reference_in_every_state() {
         *z = (seed >> 11) as f64 / (1u64 << 52) as f64 - 1.0;
     }
     refp.restore(&s).unwrap();
-    let mut fast = Plant::new(cfg).unwrap();
-    fast.import(&refp).unwrap();
-    let x0 = refp.physical_state();
-    let rel = |a: &DVector<f64>, b: &DVector<f64>| (a - b).norm() / b.norm();
-    assert!(rel(&fast.physical_state(), &x0) < 1e-10, "round trip");
-    for _ in 0..200 {
-        refp.step(&[0.0; 6], H).unwrap();
-        fast.step(&[0.0; 6], H).unwrap();
+    let refp0 = refp;
+    for isa in Isa::available() {
+        let mut refp = refp0.clone();
+        let mut fast = Plant::with_isa(cfg.clone(), isa).unwrap();
+        fast.import(&refp).unwrap();
+        let x0 = refp.physical_state();
+        let rel = |a: &DVector<f64>, b: &DVector<f64>| (a - b).norm() / b.norm();
+        assert!(rel(&fast.physical_state(), &x0) < 1e-10, "round trip");
+        for _ in 0..200 {
+            refp.step(&[0.0; 6], H).unwrap();
+            fast.step(&[0.0; 6], H).unwrap();
+        }
+        let (xf, xr) = (fast.physical_state(), refp.physical_state());
+        assert!(rel(&xr, &x0) > 1e-3, "the state moved");
+        let worst = rel(&xf, &xr);
+        println!(
+            "{}: 200 steps from a random state: |x_fast - x_ref| / |x_ref| = {worst:.6e}",
+            isa.name()
+        );
+        assert!(worst < 1e-8, "{isa:?}: relative deviation {worst:e}");
     }
-    let (xf, xr) = (fast.physical_state(), refp.physical_state());
-    assert!(rel(&xr, &x0) > 1e-3, "the state moved");
-    let worst = rel(&xf, &xr);
-    println!("200 steps from a random state: |x_fast - x_ref| / |x_ref| = {worst:.2e}");
-    assert!(worst < 1e-8, "relative deviation {worst:e}");
 }
 
 #[test]

@@ -76,15 +76,6 @@ fn feeder_state(m: &Modal, xt: &DVector<f64>) -> DVector<f64> {
     }
 }
 
-/// The discretisation of a modal unit for one step length.
-#[derive(Clone, Debug)]
-struct ModalStep {
-    dt: f64,
-    /// `mu = exp(lambda h)`, per unit input the modal input vector
-    /// `phi(lambda h) h (V^-1 B)_i`, and the output rows, packed for the kernel.
-    coef: Packed,
-}
-
 /// A feed-forward subsystem (another unit, dense) that drives a modal unit.
 #[derive(Clone, Debug)]
 struct ModalFeed {
@@ -114,30 +105,16 @@ struct Modal {
     c_re: Vec<Vec<f64>>,
     c_imn: Vec<Vec<f64>>,
     feed: Option<ModalFeed>,
-    steps: Vec<ModalStep>,
     shape: kernel::Shape,
-    /// The instruction set the data is packed for and the kernels run with.
-    simd: Token,
-    /// The modal coordinates, packed (`kernel::get` reads mode `j`).
-    q: Packed,
-    /// The owned outputs for `q` and the feeder's state.
-    y: Vec<f64>,
-    /// `q` and `y` before the last step (the step writes out of place, so that one step can
-    /// be undone by swapping back).
-    prev: ModalPrev,
-}
-
-#[derive(Clone, Debug, Default)]
-struct ModalPrev {
-    q: Packed,
-    y: Vec<f64>,
+    /// Where its coefficients and its modal coordinates start in the propagator's packed
+    /// buffers (doubles).
+    coef_at: usize,
+    q_at: usize,
 }
 
 impl Modal {
-    fn discretised(&mut self, dt: f64) -> usize {
-        if let Some(k) = self.steps.iter().position(|s| s.dt == dt) {
-            return k;
-        }
+    /// Its packed coefficients for the step `dt`.
+    fn coefficients(&self, dt: f64) -> Packed {
         let m = self.lam.len();
         let ni = self.vinv_b.ncols();
         let (mut mu_re, mut mu_im) = (vec![0.0; m], vec![0.0; m]);
@@ -154,60 +131,24 @@ impl Modal {
                 g_im[i][j] = if real { 0.0 } else { g.im };
             }
         }
-        let s = ModalStep {
-            dt,
-            coef: kernel::pack(
-                self.shape,
-                (&mu_re, &mu_im),
-                (&g_re, &g_im),
-                (&self.c_re, &self.c_imn),
-            ),
-        };
-        if self.steps.len() >= CACHE {
-            self.steps.truncate(CACHE - 1);
-        }
-        self.steps.push(s);
-        self.steps.len() - 1
-    }
-
-    /// Exact step with the discretisation `k` and the unit inputs `u` held, out of place
-    /// (the previous state stays for an undo); updates the outputs.
-    #[inline(always)]
-    fn step_with<O: Ops>(&mut self, o: O, u: &[f64], k: usize, before: &[Unit]) {
-        std::mem::swap(&mut self.q, &mut self.prev.q);
-        std::mem::swap(&mut self.y, &mut self.prev.y);
-        kernel::step_with(
-            o,
+        kernel::pack(
             self.shape,
-            self.steps[k].coef.as_slice(),
-            u,
-            self.prev.q.as_slice(),
-            self.q.as_mut_slice(),
-            feed_of(self.feed.as_ref(), before),
-            &mut self.y,
-        );
+            (&mu_re, &mu_im),
+            (&g_re, &g_im),
+            (&self.c_re, &self.c_imn),
+        )
     }
 
-    fn is_finite(&self) -> bool {
-        kernel::is_finite(&self.q)
+    /// Its modal coordinates in the propagator's state buffer.
+    fn q<'a>(&self, q: &'a [f64]) -> &'a [f64] {
+        &q[self.q_at..self.q_at + self.shape.state_len()]
     }
-
-    /// Back to the state before the last step.
-    fn undo(&mut self) {
-        std::mem::swap(&mut self.q, &mut self.prev.q);
-        std::mem::swap(&mut self.y, &mut self.prev.y);
+    fn q_mut<'a>(&self, q: &'a mut [f64]) -> &'a mut [f64] {
+        &mut q[self.q_at..self.q_at + self.shape.state_len()]
     }
-
-    /// Recomputes the outputs after `q` (or the feeder's state, in `before`) was set.
-    fn refresh(&mut self, before: &[Unit]) {
-        let coef = &self.steps[0].coef;
-        let feed = feed_of(self.feed.as_ref(), before);
-        kernel::outputs(self.simd, self.shape, coef, &self.q, feed, &mut self.y);
-    }
-
-    /// Mode `j`: (re, im).
-    fn mode(&self, j: usize) -> (f64, f64) {
-        kernel::get(self.shape, &self.q, j)
+    /// Its coefficients in the propagator's coefficient buffer.
+    fn coef<'a>(&self, coef: &'a [f64]) -> &'a [f64] {
+        &coef[self.coef_at..self.coef_at + self.shape.coef_len()]
     }
 
     /// Block-diagonal union of modal blocks without inputs, outputs and feeders.
@@ -218,19 +159,21 @@ impl Modal {
         let mut v = DMatrix::from_element(n, m, zero);
         let mut vinv = DMatrix::from_element(m, n, zero);
         let (mut r, mut c) = (0, 0);
-        let mut modes = Vec::new();
         for p in &parts {
             let (pn, pm) = (p.v.nrows(), p.lam.len());
             v.view_mut((r, c), (pn, pm)).copy_from(&p.v);
             vinv.view_mut((c, r), (pm, pn)).copy_from(&p.vinv);
-            modes.extend((0..pm).map(|j| p.mode(j)));
             r += pn;
             c += pm;
         }
-        let dts: Vec<f64> = parts[0].steps.iter().map(|s| s.dt).collect();
-        let simd = parts[0].simd;
-        let shape = kernel::Shape::new(m, 0, 0, simd.isa());
-        let mut merged = Modal {
+        let lanes = parts[0].shape.lanes;
+        let shape = kernel::Shape {
+            modes: m,
+            inputs: 0,
+            outputs: 0,
+            lanes,
+        };
+        Modal {
             lam: parts.iter().flat_map(|p| p.lam.clone()).collect(),
             v,
             vinv,
@@ -239,24 +182,10 @@ impl Modal {
             c_re: Vec::new(),
             c_imn: Vec::new(),
             feed: None,
-            steps: Vec::new(),
             shape,
-            simd,
-            q: kernel::state(shape),
-            y: Vec::new(),
-            prev: ModalPrev {
-                q: kernel::state(shape),
-                y: Vec::new(),
-            },
-        };
-        for (j, (re, im)) in modes.into_iter().enumerate() {
-            kernel::set(shape, &mut merged.q, j, re, im);
+            coef_at: 0,
+            q_at: 0,
         }
-        // The same discretisations in the same cache order as every other unit.
-        for dt in dts {
-            merged.discretised(dt);
-        }
-        merged
     }
 
     /// `Y~_j x_F` for mode `j`.
@@ -267,12 +196,11 @@ impl Modal {
         }
     }
 
-    /// Real states of the unit from the modal coordinates (and the feeder's states).
-    fn physical(&self, xf: &DVector<f64>) -> DVector<f64> {
+    /// Real states of the unit from the modal coordinates in `q` (and the feeder's states).
+    fn physical(&self, q: &[f64], xf: &DVector<f64>) -> DVector<f64> {
         let n = self.v.nrows();
         let mut x = DVector::zeros(n);
-        for j in 0..self.lam.len() {
-            let (re, im) = self.mode(j);
+        for (j, (re, im)) in kernel::modes(self.shape, self.q(q)).enumerate() {
             let q = Complex64::new(re, im) + self.feed_term(j, xf);
             for i in 0..n {
                 x[i] += self.weight[j] * (self.v[(i, j)] * q).re;
@@ -281,17 +209,18 @@ impl Modal {
         x
     }
 
-    fn set_physical(&mut self, x: &DVector<f64>, xf: &DVector<f64>, before: &[Unit]) {
-        self.q.fill(0.0);
+    /// Writes the modal coordinates of the states `x` (and the feeder's `xf`) into `q`.
+    fn set_physical(&self, q: &mut [f64], x: &DVector<f64>, xf: &DVector<f64>) {
+        let q = self.q_mut(q);
+        q.fill(0.0);
         for j in 0..self.lam.len() {
-            let q: Complex64 = (0..x.len())
+            let z: Complex64 = (0..x.len())
                 .map(|i| self.vinv[(j, i)] * x[i])
                 .sum::<Complex64>()
                 - self.feed_term(j, xf);
-            let im = if self.lam[j].im == 0.0 { 0.0 } else { q.im };
-            kernel::set(self.shape, &mut self.q, j, q.re, im);
+            let im = if self.lam[j].im == 0.0 { 0.0 } else { z.im };
+            kernel::set(self.shape, q, j, z.re, im);
         }
-        self.refresh(before);
     }
 }
 
@@ -431,15 +360,6 @@ impl Unit {
         }
     }
 
-    /// Ensures the discretisation for `dt`; its index (the same in every unit: they all see
-    /// the same sequence of step lengths).
-    fn discretised(&mut self, dt: f64) -> usize {
-        match &mut self.kind {
-            Kind::Modal(m) => m.discretised(dt),
-            Kind::Dense(d) => d.discretised(dt),
-        }
-    }
-
     /// A modal unit that nothing drives and nothing reads (an annulus mode no tube pattern
     /// couples to): only its own decay.
     fn is_isolated(&self) -> bool {
@@ -531,6 +451,20 @@ pub struct UnitInfo {
 #[derive(Clone, Debug)]
 pub struct FastPropagator {
     units: Vec<Unit>,
+    /// Per step length (the nominal one first, at most [`CACHE`]), the packed coefficients
+    /// of every modal unit, one block after the other (one stream for the step's pass).
+    steps: Vec<(f64, Packed)>,
+    /// The index in `steps` of the last step length used.
+    last: usize,
+    /// Every modal unit's modal coordinates, packed one block after the other, and the
+    /// state before the last step (the step writes out of place, so that it can be undone
+    /// by swapping back).
+    q: Packed,
+    q_prev: Packed,
+    /// `y_pat` before the last step.
+    y_prev: [f64; N_POUT],
+    /// A unit's outputs (scratch of the step).
+    y_unit: Vec<f64>,
     /// `x_T = T^T x` (orthogonal symmetry basis).
     basis: DMatrix<f64>,
     /// `e_sp[j][a]`.
@@ -783,7 +717,18 @@ impl FastPropagator {
         let (b_pat, c_pat) = pattern_matrices((&bt, &ct), (&in_idx, &out_idx), &e_tube, &e_sp);
         let feed = feedthrough(ss, &in_idx, &out_idx)?;
         let (feeders, specs) = unit_partition(net, &at)?;
-        let (units, owner) = Self::units(&at, &b_pat, &c_pat, feeders, specs, dt, simd)?;
+        let (mut units, owner) = Self::units(&at, &b_pat, &c_pat, feeders, specs, dt, simd)?;
+        // The modal units' places in the packed buffers.
+        let (mut coef_len, mut q_len, mut max_out) = (0, 0, 0);
+        for u in &mut units {
+            if let Kind::Modal(m) = &mut u.kind {
+                m.coef_at = coef_len;
+                m.q_at = q_len;
+                coef_len += m.shape.coef_len();
+                q_len += m.shape.state_len();
+            }
+            max_out = max_out.max(u.outputs.len());
+        }
         let rows = transform_rows(isa);
         let mut tube_cols = Packed::zeros(N_TUBES * rows);
         let mut pat_cols = Packed::zeros(N_TUBES * rows);
@@ -798,6 +743,12 @@ impl FastPropagator {
             .any(|f| f.iter().any(|&(i, _)| (PIN_V..PIN_N).contains(&i)));
         let mut p = FastPropagator {
             units,
+            steps: Vec::new(),
+            last: 0,
+            q: Packed::zeros(q_len),
+            q_prev: Packed::zeros(q_len),
+            y_prev: [0.0; N_POUT],
+            y_unit: vec![0.0; max_out],
             basis: t,
             e_sp,
             tube_cols,
@@ -812,6 +763,7 @@ impl FastPropagator {
             u_us_reads_v,
             prepared: None,
         };
+        p.discretised(dt);
         p.refresh_outputs();
         Ok(p)
     }
@@ -999,7 +951,7 @@ impl FastPropagator {
                 })
                 .collect();
             let shape = kernel::Shape::new(m, vinv_b.ncols(), outputs.len(), simd.isa());
-            let mut md = Modal {
+            let md = Modal {
                 lam,
                 v,
                 vinv,
@@ -1008,17 +960,10 @@ impl FastPropagator {
                 c_re,
                 c_imn,
                 feed,
-                steps: Vec::new(),
                 shape,
-                simd,
-                q: kernel::state(shape),
-                y: vec![0.0; outputs.len()],
-                prev: ModalPrev {
-                    q: kernel::state(shape),
-                    y: vec![0.0; outputs.len()],
-                },
+                coef_at: 0,
+                q_at: 0,
             };
-            md.discretised(dt);
             Some(md)
         });
         let (states, kind) = match modal {
@@ -1178,15 +1123,45 @@ impl FastPropagator {
         self.simd.run(Run(self, p));
     }
 
-    /// The discretisation index of `dt` (computed for every unit if new).
+    /// The discretisation index of `dt` (computed for every unit if new; the dense units
+    /// keep their own caches, in the same order).
     fn discretised(&mut self, dt: f64) -> usize {
-        let mut k = None;
-        for u in &mut self.units {
-            let ku = u.discretised(dt);
-            debug_assert!(k.is_none_or(|k| k == ku), "units share the cache order");
-            k = Some(ku);
+        if self.steps.get(self.last).is_some_and(|s| s.0 == dt) {
+            return self.last;
         }
-        k.unwrap_or(0)
+        if let Some(k) = self.steps.iter().position(|s| s.0 == dt) {
+            self.last = k;
+            return k;
+        }
+        let mut coef = Packed::zeros(
+            self.units
+                .iter()
+                .map(|u| match &u.kind {
+                    Kind::Modal(m) => m.shape.coef_len(),
+                    Kind::Dense(_) => 0,
+                })
+                .sum(),
+        );
+        if self.steps.len() >= CACHE {
+            self.steps.truncate(CACHE - 1);
+        }
+        let k = self.steps.len();
+        for u in &mut self.units {
+            match &mut u.kind {
+                Kind::Modal(m) => {
+                    let c = m.coefficients(dt);
+                    coef.as_mut_slice()[m.coef_at..m.coef_at + c.len()]
+                        .copy_from_slice(c.as_slice());
+                }
+                Kind::Dense(d) => {
+                    let kd = d.discretised(dt);
+                    debug_assert_eq!(kd, k, "the caches evict alike");
+                }
+            }
+        }
+        self.steps.push((dt, coef));
+        self.last = k;
+        k
     }
 
     /// Exact step over `dt` with the inputs held. Returns whether the new state is finite
@@ -1194,11 +1169,18 @@ impl FastPropagator {
     /// only units without outputs are checked directly).
     pub fn step(&mut self, dt: f64) -> bool {
         let k = self.discretised(dt);
-        // Every unit in one pass in one SIMD context (a call per unit costs more than the
-        // smaller units' arithmetic).
+        std::mem::swap(&mut self.q, &mut self.q_prev);
+        self.y_prev = self.y_pat;
+        // Every unit in one pass over one stream of coefficients, in one SIMD context (a
+        // call per unit costs more than the smaller units' arithmetic).
         struct Run<'a> {
             units: &'a mut [Unit],
             u_pat: &'a [f64; N_PIN],
+            coef: &'a [f64],
+            q0: &'a [f64],
+            q: &'a mut [f64],
+            y_pat: &'a mut [f64; N_POUT],
+            y_unit: &'a mut [f64],
             k: usize,
         }
         impl Kernel for Run<'_> {
@@ -1212,7 +1194,22 @@ impl FastPropagator {
                         *x = self.u_pat[j];
                     }
                     match &mut unit.kind {
-                        Kind::Modal(m) => m.step_with(o, &unit.u, self.k, before),
+                        Kind::Modal(m) => {
+                            let y = &mut self.y_unit[..m.shape.outputs];
+                            kernel::step_with(
+                                o,
+                                m.shape,
+                                m.coef(self.coef),
+                                &unit.u,
+                                m.q(self.q0),
+                                m.q_mut(self.q),
+                                feed_of(m.feed.as_ref(), before),
+                                y,
+                            );
+                            for (&o, &v) in unit.outputs.iter().zip(y.iter()) {
+                                self.y_pat[o] = v;
+                            }
+                        }
                         Kind::Dense(d) => d.step_with(o, &unit.u, self.k),
                     }
                 }
@@ -1221,53 +1218,89 @@ impl FastPropagator {
         self.simd.run(Run {
             units: &mut self.units,
             u_pat: &self.u_pat,
+            coef: self.steps[k].1.as_slice(),
+            q0: self.q_prev.as_slice(),
+            q: self.q.as_mut_slice(),
+            y_pat: &mut self.y_pat,
+            y_unit: &mut self.y_unit,
             k,
         });
+        self.dense_outputs();
         self.undoable = true;
         self.prepared = None;
-        self.refresh_outputs();
+        let q = self.q.as_slice();
         self.y_pat.iter().all(|v| v.is_finite())
             && self.units.iter().all(|u| match &u.kind {
-                Kind::Modal(m) => !m.y.is_empty() || m.is_finite(),
-                Kind::Dense(d) => kernel::is_finite(&d.x),
+                Kind::Modal(m) => !u.outputs.is_empty() || kernel::is_finite(m.q(q)),
+                Kind::Dense(d) => kernel::is_finite(d.x.as_slice()),
             })
     }
 
-    /// Undoes the last [`step`](Self::step) (O(1): every unit swaps back to its previous
-    /// buffers). Returns false, changing nothing, when the state was set since.
+    /// Undoes the last [`step`](Self::step) (O(1): back to the previous buffers). Returns
+    /// false, changing nothing, when the state was set since.
     pub fn undo(&mut self) -> bool {
         if !self.undoable {
             return false;
         }
+        std::mem::swap(&mut self.q, &mut self.q_prev);
         for unit in &mut self.units {
-            match &mut unit.kind {
-                Kind::Modal(m) => m.undo(),
-                Kind::Dense(d) => std::mem::swap(&mut d.x, &mut d.scratch),
+            if let Kind::Dense(d) = &mut unit.kind {
+                std::mem::swap(&mut d.x, &mut d.scratch);
             }
         }
+        self.y_pat = self.y_prev;
         self.undoable = false;
         self.prepared = None;
-        self.refresh_outputs();
         true
     }
 
-    /// The pattern outputs from the units' outputs (modal units keep theirs up to date).
-    fn refresh_outputs(&mut self) {
+    /// The pattern outputs of the dense units (`C x`; none in the symmetric rig).
+    fn dense_outputs(&mut self) {
         for unit in &self.units {
-            match &unit.kind {
-                Kind::Modal(m) => {
-                    for (r, &o) in unit.outputs.iter().enumerate() {
-                        self.y_pat[o] = m.y[r];
-                    }
+            if let Kind::Dense(d) = &unit.kind {
+                for (r, &o) in unit.outputs.iter().enumerate() {
+                    let row = d.c.row(r);
+                    self.y_pat[o] = row.iter().zip(d.x()).map(|(a, b)| a * b).sum();
                 }
-                Kind::Dense(d) => {
-                    for (r, &o) in unit.outputs.iter().enumerate() {
-                        let row = d.c.row(r);
-                        self.y_pat[o] = row.iter().zip(d.x()).map(|(a, b)| a * b).sum();
+            }
+        }
+    }
+
+    /// All pattern outputs from the state (after it was set), in the order the step sums
+    /// them.
+    fn refresh_outputs(&mut self) {
+        struct Run<'a> {
+            units: &'a [Unit],
+            coef: &'a [f64],
+            q: &'a [f64],
+            y_pat: &'a mut [f64; N_POUT],
+            y_unit: &'a mut [f64],
+        }
+        impl Kernel for Run<'_> {
+            type Output = ();
+            #[inline(always)]
+            fn run<O: Ops>(self, o: O) {
+                for (i, unit) in self.units.iter().enumerate() {
+                    if let Kind::Modal(m) = &unit.kind {
+                        let y = &mut self.y_unit[..m.shape.outputs];
+                        let feed = feed_of(m.feed.as_ref(), &self.units[..i]);
+                        kernel::outputs_with(o, m.shape, m.coef(self.coef), m.q(self.q), feed, y);
+                        for (&o, &v) in unit.outputs.iter().zip(y.iter()) {
+                            self.y_pat[o] = v;
+                        }
                     }
                 }
             }
         }
+        // Every step length has the same output rows.
+        self.simd.run(Run {
+            units: &self.units,
+            coef: self.steps[0].1.as_slice(),
+            q: self.q.as_slice(),
+            y_pat: &mut self.y_pat,
+            y_unit: &mut self.y_unit,
+        });
+        self.dense_outputs();
     }
 
     /// The state as a flat vector (modal coordinates as re, im pairs; dense units as is).
@@ -1283,8 +1316,7 @@ impl FastPropagator {
         for u in &self.units {
             match &u.kind {
                 Kind::Modal(m) => {
-                    for j in 0..m.lam.len() {
-                        let (re, im) = m.mode(j);
+                    for (re, im) in kernel::modes(m.shape, m.q(self.q.as_slice())) {
                         s.push(re);
                         s.push(im);
                     }
@@ -1296,9 +1328,10 @@ impl FastPropagator {
 
     /// Whether every state is finite.
     pub fn is_finite(&self) -> bool {
+        let q = self.q.as_slice();
         self.units.iter().all(|u| match &u.kind {
-            Kind::Modal(m) => m.is_finite(),
-            Kind::Dense(d) => kernel::is_finite(&d.x),
+            Kind::Modal(m) => kernel::is_finite(m.q(q)),
+            Kind::Dense(d) => kernel::is_finite(d.x.as_slice()),
         })
     }
 
@@ -1317,16 +1350,15 @@ impl FastPropagator {
         self.undoable = false;
         self.prepared = None;
         let mut off = 0;
-        for i in 0..self.units.len() {
-            let (before, rest) = self.units.split_at_mut(i);
-            match &mut rest[0].kind {
+        for u in &mut self.units {
+            match &mut u.kind {
                 Kind::Modal(m) => {
                     // Zero the padding too (a non-finite input of a failed step reaches it).
-                    m.q.fill(0.0);
+                    let q = m.q_mut(self.q.as_mut_slice());
+                    q.fill(0.0);
                     for j in 0..m.lam.len() {
-                        kernel::set(m.shape, &mut m.q, j, s[off + 2 * j], s[off + 2 * j + 1]);
+                        kernel::set(m.shape, q, j, s[off + 2 * j], s[off + 2 * j + 1]);
                     }
-                    m.refresh(before);
                     off += 2 * m.lam.len();
                 }
                 Kind::Dense(d) => {
@@ -1349,7 +1381,7 @@ impl FastPropagator {
         // Feeders come first, so their states are in `xt` when a modal unit needs them.
         for u in &self.units {
             let x = match &u.kind {
-                Kind::Modal(m) => m.physical(&feeder_state(m, &xt)),
+                Kind::Modal(m) => m.physical(self.q.as_slice(), &feeder_state(m, &xt)),
                 Kind::Dense(d) => DVector::from_column_slice(d.x()),
             };
             for (i, &s) in u.states.iter().enumerate() {
@@ -1401,14 +1433,12 @@ impl FastPropagator {
     pub(crate) fn set_symmetry_state(&mut self, xt: &DVector<f64>) {
         self.undoable = false;
         self.prepared = None;
-        for i in 0..self.units.len() {
-            let (before, rest) = self.units.split_at_mut(i);
-            let u = &mut rest[0];
+        for u in &mut self.units {
             let xs = DVector::from_iterator(u.states.len(), u.states.iter().map(|&s| xt[s]));
             match &mut u.kind {
                 Kind::Modal(m) => {
                     let xf = feeder_state(m, xt);
-                    m.set_physical(&xs, &xf, before)
+                    m.set_physical(self.q.as_mut_slice(), &xs, &xf)
                 }
                 Kind::Dense(d) => d.set_x(xs.as_slice()),
             }
@@ -1425,7 +1455,7 @@ impl FastPropagator {
             .map(|u| match &u.kind {
                 Kind::Modal(m) => {
                     let feed = m.feed.as_ref().map_or(0, |f| f.c_feed.len());
-                    m.steps[0].coef.len() + m.q.len() + feed
+                    m.shape.coef_len() + m.shape.state_len() + feed
                 }
                 Kind::Dense(d) => d.steps[0].1.len() + d.c.len() + d.x.len(),
             })

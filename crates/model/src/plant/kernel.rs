@@ -26,7 +26,9 @@
 //! dense units' step `Phi x + Gamma u` and the pattern transforms), element-wise in the
 //! lanes, so each element is summed column by column in a fixed order.
 
-use super::simd::{Isa, Kernel, Ops, Packed, Token};
+use super::simd::{Isa, Ops, Packed};
+#[cfg(test)]
+use super::simd::{Kernel, Token};
 
 /// Most active inputs and outputs per block with a specialised loop (the rig's units have up
 /// to 3 and 2); other shapes take the generic loop, which computes the same expressions.
@@ -104,28 +106,39 @@ pub fn pack(
 }
 
 /// A zero packed state.
+#[cfg(test)]
 pub fn state(shape: Shape) -> Packed {
     Packed::zeros(shape.state_len())
 }
 
 /// Mode `j` of a packed state: (re, im).
+#[cfg(test)]
 pub fn get(shape: Shape, q: &Packed, j: usize) -> (f64, f64) {
     let (l, q) = (shape.lanes, q.as_slice());
     let at = 2 * (j / l) * l + j % l;
     (q[at], q[at + l])
 }
 
+/// The modes of a packed state in order: (re, im).
+pub fn modes(shape: Shape, q: &[f64]) -> impl Iterator<Item = (f64, f64)> + '_ {
+    let l = shape.lanes;
+    q.chunks_exact(2 * l)
+        .flat_map(move |c| (0..l).map(move |i| (c[i], c[l + i])))
+        .take(shape.modes)
+}
+
 /// Sets mode `j` of a packed state.
-pub fn set(shape: Shape, q: &mut Packed, j: usize, re: f64, im: f64) {
-    let (l, q) = (shape.lanes, q.as_mut_slice());
+pub fn set(shape: Shape, q: &mut [f64], j: usize, re: f64, im: f64) {
+    let l = shape.lanes;
     let at = 2 * (j / l) * l + j % l;
     q[at] = re;
     q[at + l] = im;
 }
 
-/// Whether every mode (and the padding) of a packed state is finite.
-pub fn is_finite(q: &Packed) -> bool {
-    q.as_slice().iter().all(|v| v.is_finite())
+/// Whether every value (the padding too) is finite (without an early exit, so it
+/// vectorises).
+pub fn is_finite(x: &[f64]) -> bool {
+    x.iter().fold(true, |ok, v| ok & v.is_finite())
 }
 
 /// The contribution of a feeding dense subsystem to a block's outputs: its state `x`
@@ -137,7 +150,9 @@ pub struct Feed<'a> {
     pub x: &'a [f64],
 }
 
-/// The outputs of the packed state `q`, in the order [`step`] sums them.
+/// The outputs of the packed state `q`, in the order [`step`] sums them (the propagator
+/// runs [`outputs_with`] inside its own pass).
+#[cfg(test)]
 pub fn outputs(
     simd: Token,
     shape: Shape,
@@ -218,52 +233,54 @@ pub fn step(
 
 /// `out = sum_j w_j col_j` over the packed columns `cols` (each `out.len()` long, a whole
 /// number of vectors) and the weights `w` then `w2` (a dense step: the state, then the
-/// inputs), each element summed in column order. Runs in the caller's SIMD context.
+/// inputs). Each element is the sum over the even columns plus the sum over the odd ones
+/// (each in column order): two dependency chains instead of one, as these combinations are
+/// short and latency-bound. Runs in the caller's SIMD context.
 #[inline(always)]
 pub(crate) fn combine_with<O: Ops>(o: O, cols: &[f64], w: &[f64], w2: &[f64], out: &mut [f64]) {
-    // Up to four vectors (the rig's 7-state feeders, the 12-element pattern transforms) the
-    // sums stay in registers; a longer column accumulates in `out` itself.
-    match out.len() / O::LANES {
-        0 => {}
-        1 => combine_fixed::<O, 1>(o, cols, w, w2, out),
-        2 => combine_fixed::<O, 2>(o, cols, w, w2, out),
-        3 => combine_fixed::<O, 3>(o, cols, w, w2, out),
-        4 => combine_fixed::<O, 4>(o, cols, w, w2, out),
-        _ => {
-            let rows = out.len();
-            let out = O::vectors_mut(out);
-            for z in out.iter_mut() {
-                *z = o.splat(0.0);
-            }
-            for (col, &wj) in cols.chunks_exact(rows).zip(w.iter().chain(w2)) {
-                let wj = o.splat(wj);
-                for (z, &a) in out.iter_mut().zip(O::vectors(col)) {
-                    *z = o.mul_add(a, wj, *z);
-                }
-            }
+    let rows = out.len() / O::LANES;
+    let cols = O::vectors(cols);
+    let out = O::vectors_mut(out);
+    // Blocks of up to four vectors, their sums in registers.
+    let mut r0 = 0;
+    while r0 < rows {
+        let n = (rows - r0).min(4);
+        let z = &mut out[r0..r0 + n];
+        match n {
+            1 => combine_block::<O, 1>(o, cols, rows, r0, w, w2, z),
+            2 => combine_block::<O, 2>(o, cols, rows, r0, w, w2, z),
+            3 => combine_block::<O, 3>(o, cols, rows, r0, w, w2, z),
+            _ => combine_block::<O, 4>(o, cols, rows, r0, w, w2, z),
         }
+        r0 += n;
     }
 }
 
+/// Vectors `r0..r0 + R` of a combination.
 #[inline(always)]
-fn combine_fixed<O: Ops, const R: usize>(
+fn combine_block<O: Ops, const R: usize>(
     o: O,
-    cols: &[f64],
+    cols: &[O::V],
+    rows: usize,
+    r0: usize,
     w: &[f64],
     w2: &[f64],
-    out: &mut [f64],
+    out: &mut [O::V],
 ) {
-    let mut acc = [o.splat(0.0); R];
-    let cols = O::vectors(cols);
-    for (col, &wj) in cols.chunks_exact(R).zip(w.iter().chain(w2)) {
+    let mut acc = [[o.splat(0.0); R]; 2];
+    for (j, &wj) in w.iter().chain(w2).enumerate() {
         let wj = o.splat(wj);
-        for (z, &a) in acc.iter_mut().zip(col) {
+        let col = &cols[j * rows + r0..j * rows + r0 + R];
+        for (z, &a) in acc[j % 2].iter_mut().zip(col) {
             *z = o.mul_add(a, wj, *z);
         }
     }
-    O::vectors_mut(out).copy_from_slice(&acc);
+    for ((z, &e), &d) in out.iter_mut().zip(&acc[0]).zip(&acc[1]) {
+        *z = o.add(e, d);
+    }
 }
 
+#[cfg(test)]
 fn check(simd: Token, shape: Shape, coef: &Packed, q: &Packed) {
     assert_eq!(shape.lanes, simd.isa().lanes(), "packed for another width");
     assert_eq!(coef.len(), shape.coef_len());
@@ -568,8 +585,13 @@ mod tests {
         let coef = pack(shape, (&mu_re, &mu_im), (&g_re, &g_im), (&c_re, &c_imn));
         let mut q0 = state(shape);
         for j in 0..m {
-            set(shape, &mut q0, j, q0_re[j], q0_im[j]);
+            set(shape, q0.as_mut_slice(), j, q0_re[j], q0_im[j]);
         }
+        let back: Vec<(f64, f64)> = modes(shape, q0.as_slice()).collect();
+        assert_eq!(
+            back,
+            (0..m).map(|j| (q0_re[j], q0_im[j])).collect::<Vec<_>>()
+        );
         let mut q = state(shape);
         let mut y = vec![0.0; no];
         step(simd, shape, &coef, &u, &q0, &mut q, feed, &mut y);
@@ -639,13 +661,22 @@ mod combine_tests {
         }
     }
 
-    /// Each element of a combination of columns is the column-ordered sum, with the level's
-    /// multiply-add, bit for bit; padding rows stay zero.
+    /// Each element of a combination of columns is the sum over the even columns plus the
+    /// sum over the odd ones, each in column order with the level's multiply-add, bit for
+    /// bit, for short and long columns; padding rows stay zero.
     #[test]
-    fn combine_sums_each_element_in_column_order_on_every_level() {
+    fn combine_sums_even_and_odd_columns_in_order_on_every_level() {
         for isa in Isa::available() {
             let l = isa.lanes();
-            for (n, nw, nw2) in [(1usize, 1, 0), (7, 7, 1), (12, 12, 0), (9, 3, 4), (0, 2, 2)] {
+            let sizes = [
+                (1usize, 1, 0),
+                (7, 7, 1),
+                (12, 12, 0),
+                (9, 3, 4),
+                (0, 2, 2),
+                (45, 40, 3),
+            ];
+            for (n, nw, nw2) in sizes {
                 let rows = n.div_ceil(l) * l;
                 let mut cols = Packed::zeros(rows * (nw + nw2));
                 for j in 0..nw + nw2 {
@@ -661,20 +692,22 @@ mod combine_tests {
                 let token = isa.token().unwrap();
                 token.run(Combine(cols.as_slice(), &w, &w2, out.as_mut_slice()));
                 for i in 0..rows {
-                    let mut e = 0.0f64;
+                    let mut e = [0.0f64; 2];
                     for (j, &wj) in w.iter().chain(&w2).enumerate() {
                         let a = cols.as_slice()[j * rows + i];
-                        e = if isa.fused() {
-                            a.mul_add(wj, e)
+                        let s = &mut e[j % 2];
+                        *s = if isa.fused() {
+                            a.mul_add(wj, *s)
                         } else {
-                            a * wj + e
+                            a * wj + *s
                         };
                     }
-                    assert_eq!(
-                        out.as_slice()[i].to_bits(),
-                        e.to_bits(),
-                        "{isa:?} n {n} row {i}"
-                    );
+                    let e = e[0] + e[1];
+                    let got = out.as_slice()[i];
+                    assert_eq!(got.to_bits(), e.to_bits(), "{isa:?} n {n} row {i}");
+                    if i >= n {
+                        assert_eq!(got, 0.0, "padding");
+                    }
                 }
             }
         }

@@ -1190,8 +1190,8 @@ impl FastPropagator {
                 for i in 0..self.units.len() {
                     let (before, rest) = self.units.split_at_mut(i);
                     let unit = &mut rest[0];
-                    for (x, &j) in unit.u.iter_mut().zip(&unit.inputs) {
-                        *x = self.u_pat[j];
+                    for i in 0..unit.inputs.len() {
+                        unit.u[i] = self.u_pat[unit.inputs[i]];
                     }
                     match &mut unit.kind {
                         Kind::Modal(m) => {
@@ -1206,8 +1206,8 @@ impl FastPropagator {
                                 feed_of(m.feed.as_ref(), before),
                                 y,
                             );
-                            for (&o, &v) in unit.outputs.iter().zip(y.iter()) {
-                                self.y_pat[o] = v;
+                            for r in 0..unit.outputs.len() {
+                                self.y_pat[unit.outputs[r]] = y[r];
                             }
                         }
                         Kind::Dense(d) => d.step_with(o, &unit.u, self.k),

@@ -30,9 +30,10 @@ use super::simd::{Isa, Ops, Packed};
 #[cfg(test)]
 use super::simd::{Kernel, Token};
 
-/// Most active inputs and outputs per block with a specialised loop (the rig's units have up
-/// to 3 and 2); other shapes take the generic loop, which computes the same expressions.
+/// Most inputs and outputs of a block with a specialised loop (the rig's units have up to 3
+/// and 2); other shapes take the generic loop, which computes the same expressions.
 const MAX_FIXED_IN: usize = 3;
+const MAX_FIXED_OUT: usize = 2;
 
 /// The shape of a packed block.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -267,14 +268,28 @@ fn combine_block<O: Ops, const R: usize>(
     w2: &[f64],
     out: &mut [O::V],
 ) {
-    let mut acc = [[o.splat(0.0); R]; 2];
-    for (j, &wj) in w.iter().chain(w2).enumerate() {
-        let wj = o.splat(wj);
-        let col = &cols[j * rows + r0..j * rows + r0 + R];
-        for (z, &a) in acc[j % 2].iter_mut().zip(col) {
-            *z = o.mul_add(a, wj, *z);
+    // Two named accumulators, alternating (an indexed pair would live in memory); index
+    // loops, as iterator adapters are not always inlined in a large pass.
+    let (mut even, mut odd) = ([o.splat(0.0); R], [o.splat(0.0); R]);
+    let nw = w.len() + w2.len();
+    let weight = |j: usize| if j < w.len() { w[j] } else { w2[j - w.len()] };
+    let mut j = 0;
+    while j < nw {
+        let (col, wj) = (&cols[j * rows + r0..], o.splat(weight(j)));
+        for r in 0..R {
+            even[r] = o.mul_add(col[r], wj, even[r]);
         }
+        j += 1;
+        if j == nw {
+            break;
+        }
+        let (col, wj) = (&cols[j * rows + r0..], o.splat(weight(j)));
+        for r in 0..R {
+            odd[r] = o.mul_add(col[r], wj, odd[r]);
+        }
+        j += 1;
     }
+    let acc = [even, odd];
     for ((z, &e), &d) in out.iter_mut().zip(&acc[0]).zip(&acc[1]) {
         *z = o.add(e, d);
     }
@@ -321,12 +336,10 @@ pub(crate) fn outputs_with<O: Ops>(
 fn add_feed<O: Ops>(o: O, acc: &mut [O::V], c: &[f64], x: &[f64]) {
     let x = O::vectors(x);
     let c = O::vectors(c);
-    if x.is_empty() {
-        return;
-    }
-    for (a, row) in acc.iter_mut().zip(c.chunks_exact(x.len())) {
-        for (&cj, &xj) in row.iter().zip(x) {
-            *a = o.mul_add(cj, xj, *a);
+    let nx = x.len();
+    for (j, &xj) in x.iter().enumerate() {
+        for (r, a) in acc.iter_mut().enumerate() {
+            *a = o.mul_add(c[r * nx + j], xj, *a);
         }
     }
 }
@@ -353,35 +366,53 @@ pub(crate) fn step_with<O: Ops>(
     debug_assert_eq!(shape.lanes, O::LANES);
     assert_eq!(u.len(), shape.inputs);
     assert_eq!(y.len(), shape.outputs);
-    let mut active = [0usize; MAX_FIXED_IN];
-    let mut n = 0;
-    for (i, &ui) in u.iter().enumerate() {
+    // The set of nonzero inputs, and the inputs as vectors.
+    let mut mask = 0usize;
+    let mut uv = [o.splat(0.0); MAX_FIXED_IN];
+    for (i, &ui) in u.iter().enumerate().take(MAX_FIXED_IN) {
         if ui != 0.0 {
-            if n < MAX_FIXED_IN {
-                active[n] = i;
-            }
-            n += 1;
+            mask |= 1 << i;
+            uv[i] = o.splat(ui);
         }
     }
     let (coef, q0, q) = (O::vectors(coef), O::vectors(q0), O::vectors_mut(q));
+    // A loop per set of active inputs for the rig's shapes (up to 3 inputs, 2 outputs; no
+    // inputs or outputs): every coefficient's place in a chunk is then a constant (no
+    // bounds checks, immediate offsets), which halves the instructions of a chunk. (All
+    // shapes up to 3 x 2 would make the propagator's pass too large to inline well.)
     macro_rules! fixed {
-        ($($na:literal, $no:literal);*) => {
-            match (n, shape.outputs) {
-                $(($na, $no) => {
-                    let g: [(usize, O::V); $na] =
-                        std::array::from_fn(|t| (shape.g(active[t]), o.splat(u[active[t]])));
+        ($(($ni:literal, $no:literal, $s:literal, $m:literal)),*) => {
+            match (shape.inputs, shape.outputs, mask) {
+                $(($ni, $no, $m) => {
                     let out: &mut [f64; $no] = y.try_into().expect("length matched");
-                    step_fixed::<O, $na, $no>(o, shape, coef, &g, q0, q, feed, out)
+                    step_fixed::<O, $ni, $no, $s, $m>(o, coef, &uv, q0, q, feed, out)
                 })*
                 _ => step_generic(o, shape, coef, u, q0, q, feed, y),
             }
         };
     }
-    const _: () = assert!(MAX_FIXED_IN == 3);
-    fixed!(0, 0; 1, 0; 2, 0; 3, 0; 0, 1; 1, 1; 2, 1; 3, 1; 0, 2; 1, 2; 2, 2; 3, 2)
+    const _: () = assert!(MAX_FIXED_IN == 3 && MAX_FIXED_OUT == 2);
+    fixed!(
+        (0, 2, 6, 0),
+        (1, 2, 8, 0),
+        (1, 2, 8, 1),
+        (2, 2, 10, 0),
+        (2, 2, 10, 1),
+        (2, 2, 10, 2),
+        (2, 2, 10, 3),
+        (3, 2, 12, 0),
+        (3, 2, 12, 1),
+        (3, 2, 12, 2),
+        (3, 2, 12, 3),
+        (3, 2, 12, 4),
+        (3, 2, 12, 5),
+        (3, 2, 12, 6),
+        (3, 2, 12, 7),
+        (0, 0, 2, 0)
+    )
 }
 
-/// One chunk: the stepped state, `mu q0 + sum g u`.
+/// One chunk: the stepped state, `mu q0 + sum g u` (the inputs `g` as (slot, value)).
 #[inline(always)]
 fn advance<O: Ops>(o: O, k: &[O::V], x: &[O::V], g: &[(usize, O::V)]) -> (O::V, O::V) {
     let (xr, xi) = (x[0], x[1]);
@@ -395,30 +426,40 @@ fn advance<O: Ops>(o: O, k: &[O::V], x: &[O::V], g: &[(usize, O::V)]) -> (O::V, 
     (nr, ni)
 }
 
+/// A block of `NI` inputs (those in `MASK` active) and `NO` outputs: `S` coefficient vectors
+/// per chunk. The same expressions as [`advance`] and [`row`].
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn step_fixed<O: Ops, const NA: usize, const NO: usize>(
+fn step_fixed<O: Ops, const NI: usize, const NO: usize, const S: usize, const MASK: usize>(
     o: O,
-    shape: Shape,
     coef: &[O::V],
-    g: &[(usize, O::V); NA],
+    u: &[O::V; MAX_FIXED_IN],
     q0: &[O::V],
     q: &mut [O::V],
     feed: Option<Feed>,
     y: &mut [f64; NO],
 ) {
-    let c: [usize; NO] = std::array::from_fn(|r| shape.c(r));
+    debug_assert_eq!(S, 2 + 2 * NI + 2 * NO);
     let mut acc = [o.splat(0.0); NO];
-    for ((k, x), z) in coef
-        .chunks_exact(shape.stride())
-        .zip(q0.chunks_exact(2))
-        .zip(q.chunks_exact_mut(2))
-    {
-        let (nr, ni) = advance(o, k, x, g);
-        z[0] = nr;
-        z[1] = ni;
-        for (a, &co) in acc.iter_mut().zip(&c) {
-            *a = o.add(*a, row(o, k[co], k[co + 1], nr, ni));
+    // Index loops (iterator adapters are not always inlined in the propagator's large pass).
+    let chunks = q.len() / 2;
+    let (coef, q0) = (&coef[..chunks * S], &q0[..chunks * 2]);
+    for c in 0..chunks {
+        let k = &coef[c * S..c * S + S];
+        let (xr, xi) = (q0[2 * c], q0[2 * c + 1]);
+        let (mr, mi) = (k[0], k[1]);
+        let mut nr = o.neg_mul_add(mi, xi, o.mul(mr, xr));
+        let mut ni = o.mul_add(mr, xi, o.mul(mi, xr));
+        for i in 0..NI {
+            if MASK & (1 << i) != 0 {
+                nr = o.mul_add(k[2 + 2 * i], u[i], nr);
+                ni = o.mul_add(k[3 + 2 * i], u[i], ni);
+            }
+        }
+        q[2 * c] = nr;
+        q[2 * c + 1] = ni;
+        for r in 0..NO {
+            let at = 2 + 2 * NI + 2 * r;
+            acc[r] = o.add(acc[r], row(o, k[at], k[at + 1], nr, ni));
         }
     }
     if let Some(f) = feed {

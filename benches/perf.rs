@@ -1,6 +1,13 @@
 //! The performance table of issue 7, in one run on one machine:
-//! `cargo bench --bench perf` (needs the packaged FMUs: `cargo run --release -- package`,
-//! and `.venv` with numpy, scipy and fmpy: `bash scripts/python-env.sh`).
+//! `cargo bench --bench perf` (packages the FMUs into `target/fmu` if they are missing:
+//! delete them after changing the model; the Python rows need `.venv` with numpy, scipy and
+//! fmpy, `bash scripts/python-env.sh`, or `RIJKE_PYTHON`).
+//!
+//! The plant's limit is measured with the instruction set its kernels run with (the best
+//! the CPU has, or `RIJKE_SIMD`): its multiply-add peak (FMA where the kernels fuse) and its
+//! read bandwidth, through the same dispatch (`rijke_model::plant::simd::throughput`). Each
+//! available set's library step and its own limit are listed too. Times are medians of
+//! several runs, the sets interleaved.
 
 use rijke::experiment::scenario::{run_in_process, Scenario, STEP};
 use rijke::experiment::through_master;
@@ -8,16 +15,26 @@ use rijke_master::{Fmu, InstanceOptions};
 use rijke_model::control::design::design;
 use rijke_model::lti::c2d::c2d_zoh;
 use rijke_model::lti::eig::eigenvalues;
+use rijke_model::plant::simd::{throughput, Isa};
 use rijke_model::plant::{Plant, PlantConfig, Propagation};
 use rijke_model::rig::symmetry::eigenvalues_by_symmetry;
 use rijke_model::rig::{network, RigParams};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 use wide::f64x4;
 mod common;
 use common::python;
+
+/// Runs of each timed plant stretch (the median is reported).
+const RUNS: usize = 5;
+
+/// The median of `d`, in microseconds per one of `per` steps.
+fn median_us(mut d: Vec<Duration>, per: usize) -> f64 {
+    d.sort();
+    d[d.len() / 2].as_secs_f64() / per as f64 * 1e6
+}
 
 /// Runs a Python snippet (OpenBLAS tuning variables removed: numpy's best case); returns
 /// its last stdout line.
@@ -59,8 +76,9 @@ fn rss_kib() -> f64 {
     pages * 4.0
 }
 
-/// Multiply-add throughput of this build's SIMD (the kernel's `wide::f64x4` operations, no
-/// FMA) with `C` independent chains, GFLOP/s.
+/// Multiply-add throughput of `wide::f64x4` (two SSE2 halves in this baseline build, no FMA:
+/// the SSE2 level, measured the way the limit was before the kernels were dispatched) with
+/// `C` independent chains, GFLOP/s.
 fn mul_add_gflops<const C: usize>() -> f64 {
     let n = 10_000_000u64;
     let mut acc = [f64x4::splat(1.0); C];
@@ -148,7 +166,7 @@ fn main() {
         i.exit_initialization_mode().unwrap();
         (i, t.elapsed().as_secs_f64())
     };
-    let (mut plant, t_plant) = init(&pf);
+    let (plant, t_plant) = init(&pf);
     let (mut ctrl, t_ctrl) = init(&cf);
     row(
         "AnnularRijke instantiate + initialize",
@@ -161,15 +179,22 @@ fn main() {
         String::new(),
     );
     let n = 8192;
-    let t = Instant::now();
-    for k in 0..n {
-        plant.do_step(k as f64 * STEP, STEP).unwrap();
+    // 0 to 1 s from fresh instances (linear: the grids saturate from about 2 s on).
+    let mut runs = Vec::new();
+    let mut first = Some(plant);
+    for _ in 0..RUNS {
+        let mut inst = first.take().unwrap_or_else(|| init(&pf).0);
+        let t = Instant::now();
+        for k in 0..n {
+            inst.do_step(k as f64 * STEP, STEP).unwrap();
+        }
+        runs.push(t.elapsed());
     }
-    let us_step = t.elapsed().as_secs_f64() / n as f64 * 1e6;
+    let us_step = median_us(runs, n);
     row(
-        "AnnularRijke doStep, h = 1/8192 s (1 s, saturating)",
+        "AnnularRijke doStep, h = 1/8192 s (0-1 s: linear, v = 0)",
         format!("{us_step:.2} us"),
-        String::new(),
+        format!("median of {RUNS}"),
     );
     let t = Instant::now();
     for k in 0..n {
@@ -181,23 +206,49 @@ fn main() {
         format!("{us_ctrl:.2} us"),
         String::new(),
     );
-    let mut lib = Plant::new(PlantConfig::default()).unwrap();
-    let t = Instant::now();
-    for _ in 0..n {
-        lib.step(&[0.0; 6], STEP).unwrap();
+    // The library plant per instruction set, the same 0 to 1 s, the sets interleaved.
+    let isa = Isa::selected();
+    let levels = Isa::available();
+    let fresh: Vec<Plant> = levels
+        .iter()
+        .map(|&i| Plant::with_isa(PlantConfig::default(), i).unwrap())
+        .collect();
+    let mut per_level = vec![Vec::new(); levels.len()];
+    for _ in 0..RUNS {
+        for (p0, d) in fresh.iter().zip(per_level.iter_mut()) {
+            let mut p = p0.clone();
+            let t = Instant::now();
+            for _ in 0..n {
+                p.step(&[0.0; 6], STEP).unwrap();
+            }
+            d.push(t.elapsed());
+        }
     }
-    let us_lib = t.elapsed().as_secs_f64() / n as f64 * 1e6;
+    let us_levels: Vec<f64> = per_level.into_iter().map(|d| median_us(d, n)).collect();
+    let at = levels.iter().position(|&i| i == isa).unwrap();
+    let us_lib = us_levels[at];
+    let lib = &fresh[at];
     row(
         "  library Plant::step, same run (no FMI layer)",
         format!("{us_lib:.2} us"),
         format!("layer overhead {:.2} us", us_step - us_lib),
     );
     // The limit of the formulation on this machine: its operation count at the SIMD
-    // multiply-add peak, or the bytes it must read at the cache bandwidth, whichever is slower.
+    // multiply-add peak, or the bytes it must read at the cache bandwidth, whichever is slower
+    // (with every input active: saturated, voltages), for the kernels' instruction set.
     let flops = lib.flops_per_step(true, true).unwrap_or(0);
     let bytes = lib.bytes_per_step().unwrap_or(0);
-    let (peak, bw) = (peak_gflops(), read_gbps(bytes));
-    let limit_us = (flops as f64 / (peak * 1e3)).max(bytes as f64 / (bw * 1e3));
+    let limit = |peak: f64, bw: f64| (flops as f64 / (peak * 1e3)).max(bytes as f64 / (bw * 1e3));
+    let machine: Vec<(f64, f64)> = levels
+        .iter()
+        .map(|&i| {
+            let peak = throughput::mul_add_gflops(i, 3).unwrap();
+            let bw = throughput::read_gbps(i, bytes, 3).unwrap();
+            (peak, bw)
+        })
+        .collect();
+    let (peak, bw) = machine[at];
+    let limit_us = limit(peak, bw);
     row(
         "  minimum flops per step of the formulation (saturated)",
         format!("{flops}"),
@@ -209,7 +260,10 @@ fn main() {
         format!("{:.1} GB/s achieved", bytes as f64 / (us_step * 1e3)),
     );
     row(
-        "  machine: SIMD mul+add peak / read bandwidth (same size)",
+        &format!(
+            "  machine: SIMD mul+add peak / read bandwidth (same size), {}",
+            isa.name()
+        ),
         format!("{peak:.1} GFLOP/s"),
         format!("{bw:.0} GB/s"),
     );
@@ -217,6 +271,71 @@ fn main() {
         "  limit per step = max(flops / peak, bytes / bandwidth)",
         format!("{limit_us:.2} us"),
         format!("doStep at {:.1}x the limit", us_step / limit_us),
+    );
+    row(
+        "  kernels' instruction set (RIJKE_SIMD=sse2|avx2|avx512)",
+        isa.name().into(),
+        format!(
+            "CPU runs {}",
+            levels
+                .iter()
+                .map(|i| i.name())
+                .collect::<Vec<_>>()
+                .join(" ")
+        ),
+    );
+    for ((&i, &us), &(pk, b)) in levels.iter().zip(&us_levels).zip(&machine) {
+        let own = limit(pk, b);
+        row(
+            &format!(
+                "    {}: library step; its peak {pk:.0} GFLOP/s, {b:.0} GB/s",
+                i.name()
+            ),
+            format!("{us:.2} us"),
+            format!("{:.1}x own, {:.1}x best limit", us / own, us / limit_us),
+        );
+    }
+    // The SSE2 measure of the limit (wide::f64x4 mul + add, the definition before the
+    // dispatch), for comparison with earlier tables.
+    let (peak_old, bw_old) = (peak_gflops(), read_gbps(bytes));
+    row(
+        "    limit as measured with wide::f64x4 (SSE2, before dispatch)",
+        format!("{:.2} us", limit(peak_old, bw_old)),
+        format!(
+            "{peak_old:.1} GFLOP/s, {bw_old:.0} GB/s; doStep {:.1}x",
+            us_step / limit(peak_old, bw_old)
+        ),
+    );
+    // The regime the limit describes: every input active (saturated grids, voltages).
+    let volts = [0.1, -0.2, 0.05, 0.3, -0.1, 0.2];
+    let mut sat0 = lib.clone();
+    for _ in 0..3 * n {
+        sat0.step(&volts, STEP).unwrap();
+    }
+    let mut runs = Vec::new();
+    let mut saturated = 0;
+    for _ in 0..RUNS {
+        let mut p = sat0.clone();
+        let t = Instant::now();
+        for _ in 0..n {
+            p.step(&volts, STEP).unwrap();
+        }
+        runs.push(t.elapsed());
+        saturated = (0..200)
+            .filter(|_| {
+                p.step(&volts, STEP).unwrap();
+                p.u_us().iter().any(|u| u.abs() > p.config().u_sat)
+            })
+            .count();
+    }
+    let us_sat = median_us(runs, n);
+    row(
+        "  library step, saturated 3-4 s, v != 0 (all inputs active)",
+        format!("{us_sat:.2} us"),
+        format!(
+            "{:.1}x the limit; {saturated}/200 steps saturated",
+            us_sat / limit_us
+        ),
     );
 
     // 2. Memory per plant instance.
@@ -280,7 +399,7 @@ fn main() {
     let t = Instant::now();
     let ok = Command::new(python())
         .arg(script)
-        .arg(&fmu_dir)
+        .arg(fmu_dir.join("2.0"))
         .output()
         .map(|o| o.status.success());
     let fmpy_wall = t.elapsed().as_secs_f64();

@@ -23,6 +23,7 @@
 
 use super::exact::{speaker_patterns, tube_pattern_columns, Transformed};
 use super::kernel;
+use super::simd::{Isa, Kernel, Ops, Packed, Token};
 use crate::lti::c2d::c2d_zoh;
 use crate::lti::eig::{condition_1, eigen, eigen_packed, inverse, packed_columns};
 use crate::lti::StateSpace;
@@ -32,14 +33,11 @@ use crate::rig::params::{N_SPEAKERS, N_TUBES};
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use serde::Serialize;
-use wide::f64x4;
 
 /// Relative size below which a transformed matrix entry is round-off of an exact zero.
 const COUPLING_TOL: f64 = 1e-11;
 /// Eigenvector matrices with a larger 1-norm condition number use the dense fallback.
 pub const MAX_COND: f64 = 1e6;
-/// Doubles per packed SIMD vector.
-const LANES_F64: usize = kernel::LANES;
 /// Discretisations kept per unit (the nominal step first).
 const CACHE: usize = 4;
 
@@ -70,42 +68,12 @@ fn zoh_factor(lam: Complex64, h: f64) -> Complex64 {
     em1 / lam
 }
 
-/// Dot product with four accumulators (vectorisable, fixed summation order).
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let mut acc = [0.0f64; 4];
-    let mut ca = a.chunks_exact(4);
-    let mut cb = b.chunks_exact(4);
-    for (x, y) in (&mut ca).zip(&mut cb) {
-        acc[0] += x[0] * y[0];
-        acc[1] += x[1] * y[1];
-        acc[2] += x[2] * y[2];
-        acc[3] += x[3] * y[3];
-    }
-    let mut tail = 0.0;
-    for (x, y) in ca.remainder().iter().zip(cb.remainder()) {
-        tail += x * y;
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
-}
-
 /// The feeder's states of a modal unit taken from symmetry-basis coordinates.
 fn feeder_state(m: &Modal, xt: &DVector<f64>) -> DVector<f64> {
     match &m.feed {
         Some(f) => DVector::from_iterator(f.states.len(), f.states.iter().map(|&s| xt[s])),
         None => DVector::zeros(0),
     }
-}
-
-/// The discretisation of a modal unit for one step length.
-#[derive(Clone, Debug)]
-struct ModalStep {
-    dt: f64,
-    /// `mu = exp(lambda h)`, per unit input the modal input vector
-    /// `phi(lambda h) h (V^-1 B)_i`, and the output rows, packed for the kernel.
-    coef: Vec<f64x4>,
 }
 
 /// A feed-forward subsystem (another unit, dense) that drives a modal unit.
@@ -116,8 +84,9 @@ struct ModalFeed {
     states: Vec<usize>,
     /// `q = V^-1 x_R - ytil x_F` (representatives x feeder states).
     ytil: DMatrix<Complex64>,
-    /// The feeder's contribution to the outputs, `C_R Y`.
-    c_feed: Vec<Vec<f64>>,
+    /// The feeder's contribution to the outputs, `C_R Y`, per output row packed like the
+    /// feeder's state (`kernel::Feed`).
+    c_feed: Packed,
 }
 
 #[derive(Clone, Debug)]
@@ -136,28 +105,16 @@ struct Modal {
     c_re: Vec<Vec<f64>>,
     c_imn: Vec<Vec<f64>>,
     feed: Option<ModalFeed>,
-    steps: Vec<ModalStep>,
     shape: kernel::Shape,
-    /// The modal coordinates, packed (`kernel::get` reads mode `j`).
-    q: Vec<f64x4>,
-    /// The modal part of the owned outputs for `q` (without the feeder's contribution).
-    y: Vec<f64>,
-    /// `q` and `y` before the last step (the step writes out of place, so that one step can
-    /// be undone by swapping back).
-    prev: ModalPrev,
-}
-
-#[derive(Clone, Debug, Default)]
-struct ModalPrev {
-    q: Vec<f64x4>,
-    y: Vec<f64>,
+    /// Where its coefficients and its modal coordinates start in the propagator's packed
+    /// buffers (doubles).
+    coef_at: usize,
+    q_at: usize,
 }
 
 impl Modal {
-    fn discretised(&mut self, dt: f64) -> usize {
-        if let Some(k) = self.steps.iter().position(|s| s.dt == dt) {
-            return k;
-        }
+    /// Its packed coefficients for the step `dt`.
+    fn coefficients(&self, dt: f64) -> Packed {
         let m = self.lam.len();
         let ni = self.vinv_b.ncols();
         let (mut mu_re, mut mu_im) = (vec![0.0; m], vec![0.0; m]);
@@ -174,65 +131,24 @@ impl Modal {
                 g_im[i][j] = if real { 0.0 } else { g.im };
             }
         }
-        let s = ModalStep {
-            dt,
-            coef: kernel::pack(
-                self.shape,
-                (&mu_re, &mu_im),
-                (&g_re, &g_im),
-                (&self.c_re, &self.c_imn),
-            ),
-        };
-        if self.steps.len() >= CACHE {
-            self.steps.truncate(CACHE - 1);
-        }
-        self.steps.push(s);
-        self.steps.len() - 1
-    }
-
-    /// Exact step over `dt` with the unit inputs `u` held; updates the modal outputs.
-    fn step(&mut self, u: &[f64], dt: f64) {
-        let k = self.discretised(dt);
-        std::mem::swap(&mut self.q, &mut self.prev.q);
-        std::mem::swap(&mut self.y, &mut self.prev.y);
-        kernel::step(
+        kernel::pack(
             self.shape,
-            &self.steps[k].coef,
-            u,
-            &self.prev.q,
-            &mut self.q,
-            &mut self.y,
-        );
+            (&mu_re, &mu_im),
+            (&g_re, &g_im),
+            (&self.c_re, &self.c_imn),
+        )
     }
 
-    fn is_finite(&self) -> bool {
-        self.q.iter().all(|v| v.is_finite().all())
+    /// Its modal coordinates in the propagator's state buffer.
+    fn q<'a>(&self, q: &'a [f64]) -> &'a [f64] {
+        &q[self.q_at..self.q_at + self.shape.state_len()]
     }
-
-    /// Back to the state before the last step.
-    fn undo(&mut self) {
-        std::mem::swap(&mut self.q, &mut self.prev.q);
-        std::mem::swap(&mut self.y, &mut self.prev.y);
+    fn q_mut<'a>(&self, q: &'a mut [f64]) -> &'a mut [f64] {
+        &mut q[self.q_at..self.q_at + self.shape.state_len()]
     }
-
-    /// Recomputes the modal outputs after `q` was set.
-    fn refresh(&mut self) {
-        let coef = &self.steps[0].coef;
-        kernel::outputs(self.shape, coef, &self.q, &mut self.y);
-    }
-
-    /// Mode `j`: (re, im).
-    fn mode(&self, j: usize) -> (f64, f64) {
-        kernel::get(&self.q, j)
-    }
-
-    /// Output row `o` given the feeder's state `xf` (empty without a feeder).
-    fn output(&self, o: usize, xf: &[f64]) -> f64 {
-        let y = self.y[o];
-        match &self.feed {
-            Some(f) => y + dot(&f.c_feed[o], xf),
-            None => y,
-        }
+    /// Its coefficients in the propagator's coefficient buffer.
+    fn coef<'a>(&self, coef: &'a [f64]) -> &'a [f64] {
+        &coef[self.coef_at..self.coef_at + self.shape.coef_len()]
     }
 
     /// Block-diagonal union of modal blocks without inputs, outputs and feeders.
@@ -243,22 +159,21 @@ impl Modal {
         let mut v = DMatrix::from_element(n, m, zero);
         let mut vinv = DMatrix::from_element(m, n, zero);
         let (mut r, mut c) = (0, 0);
-        let mut modes = Vec::new();
         for p in &parts {
             let (pn, pm) = (p.v.nrows(), p.lam.len());
             v.view_mut((r, c), (pn, pm)).copy_from(&p.v);
             vinv.view_mut((c, r), (pm, pn)).copy_from(&p.vinv);
-            modes.extend((0..pm).map(|j| p.mode(j)));
             r += pn;
             c += pm;
         }
-        let dts: Vec<f64> = parts[0].steps.iter().map(|s| s.dt).collect();
+        let lanes = parts[0].shape.lanes;
         let shape = kernel::Shape {
             modes: m,
             inputs: 0,
             outputs: 0,
+            lanes,
         };
-        let mut merged = Modal {
+        Modal {
             lam: parts.iter().flat_map(|p| p.lam.clone()).collect(),
             v,
             vinv,
@@ -267,23 +182,10 @@ impl Modal {
             c_re: Vec::new(),
             c_imn: Vec::new(),
             feed: None,
-            steps: Vec::new(),
             shape,
-            q: vec![f64x4::ZERO; shape.state_len()],
-            y: Vec::new(),
-            prev: ModalPrev {
-                q: vec![f64x4::ZERO; shape.state_len()],
-                y: Vec::new(),
-            },
-        };
-        for (j, (re, im)) in modes.into_iter().enumerate() {
-            kernel::set(&mut merged.q, j, re, im);
+            coef_at: 0,
+            q_at: 0,
         }
-        // The same discretisations in the same cache order as every other unit.
-        for dt in dts {
-            merged.discretised(dt);
-        }
-        merged
     }
 
     /// `Y~_j x_F` for mode `j`.
@@ -294,12 +196,11 @@ impl Modal {
         }
     }
 
-    /// Real states of the unit from the modal coordinates (and the feeder's states).
-    fn physical(&self, xf: &DVector<f64>) -> DVector<f64> {
+    /// Real states of the unit from the modal coordinates in `q` (and the feeder's states).
+    fn physical(&self, q: &[f64], xf: &DVector<f64>) -> DVector<f64> {
         let n = self.v.nrows();
         let mut x = DVector::zeros(n);
-        for j in 0..self.lam.len() {
-            let (re, im) = self.mode(j);
+        for (j, (re, im)) in kernel::modes(self.shape, self.q(q)).enumerate() {
             let q = Complex64::new(re, im) + self.feed_term(j, xf);
             for i in 0..n {
                 x[i] += self.weight[j] * (self.v[(i, j)] * q).re;
@@ -308,18 +209,31 @@ impl Modal {
         x
     }
 
-    fn set_physical(&mut self, x: &DVector<f64>, xf: &DVector<f64>) {
-        self.q.fill(f64x4::ZERO);
+    /// Writes the modal coordinates of the states `x` (and the feeder's `xf`) into `q`.
+    fn set_physical(&self, q: &mut [f64], x: &DVector<f64>, xf: &DVector<f64>) {
+        let q = self.q_mut(q);
+        q.fill(0.0);
         for j in 0..self.lam.len() {
-            let q: Complex64 = (0..x.len())
+            let z: Complex64 = (0..x.len())
                 .map(|i| self.vinv[(j, i)] * x[i])
                 .sum::<Complex64>()
                 - self.feed_term(j, xf);
-            let im = if self.lam[j].im == 0.0 { 0.0 } else { q.im };
-            kernel::set(&mut self.q, j, q.re, im);
+            let im = if self.lam[j].im == 0.0 { 0.0 } else { z.im };
+            kernel::set(self.shape, q, j, z.re, im);
         }
-        self.refresh();
     }
+}
+
+/// The feeder term of a modal unit's outputs from its feeder among the units `before` it
+/// (feeders are dense and come first).
+fn feed_of<'a>(feed: Option<&'a ModalFeed>, before: &'a [Unit]) -> Option<kernel::Feed<'a>> {
+    feed.map(|f| match &before[f.unit].kind {
+        Kind::Dense(d) => kernel::Feed {
+            c: f.c_feed.as_slice(),
+            x: d.x.as_slice(),
+        },
+        Kind::Modal(_) => unreachable!("feeders are dense"),
+    })
 }
 
 #[derive(Clone, Debug)]
@@ -327,17 +241,49 @@ struct Dense {
     a: DMatrix<f64>,
     b: DMatrix<f64>,
     c: DMatrix<f64>,
-    steps: Vec<(f64, DMatrix<f64>, DMatrix<f64>)>,
-    x: DVector<f64>,
-    scratch: DVector<f64>,
+    /// Per step length, the columns of `[Phi Gamma]`, each padded to whole vectors.
+    steps: Vec<(f64, Packed)>,
+    lanes: usize,
+    /// The state, padded like a column (the padding stays zero, as do Phi's padding rows).
+    x: Packed,
+    /// The state before the last step (the step writes out of place, for an undo).
+    scratch: Packed,
 }
 
 impl Dense {
+    fn new(a: DMatrix<f64>, b: DMatrix<f64>, c: DMatrix<f64>, isa: Isa) -> Dense {
+        let rows = a.nrows().div_ceil(isa.lanes()) * isa.lanes();
+        Dense {
+            a,
+            b,
+            c,
+            steps: Vec::new(),
+            lanes: isa.lanes(),
+            x: Packed::zeros(rows),
+            scratch: Packed::zeros(rows),
+        }
+    }
+
+    fn n(&self) -> usize {
+        self.a.nrows()
+    }
+
+    /// The state (without the padding).
+    fn x(&self) -> &[f64] {
+        &self.x.as_slice()[..self.n()]
+    }
+
+    fn set_x(&mut self, x: &[f64]) {
+        let n = self.n();
+        self.x.fill(0.0);
+        self.x.as_mut_slice()[..n].copy_from_slice(x);
+    }
+
     fn discretised(&mut self, dt: f64) -> usize {
         if let Some(k) = self.steps.iter().position(|s| s.0 == dt) {
             return k;
         }
-        let n = self.a.nrows();
+        let n = self.n();
         let sys = StateSpace::unnamed(
             self.a.clone(),
             self.b.clone(),
@@ -345,32 +291,27 @@ impl Dense {
             DMatrix::zeros(0, self.b.ncols()),
         );
         let d = c2d_zoh(&sys, dt);
+        let rows = n.div_ceil(self.lanes) * self.lanes;
+        let mut cols = Packed::zeros(rows * (n + self.b.ncols()));
+        let data = cols.as_mut_slice();
+        for (j, col) in d.a.column_iter().chain(d.b.column_iter()).enumerate() {
+            data[j * rows..j * rows + n].copy_from_slice(col.as_slice());
+        }
         if self.steps.len() >= CACHE {
             self.steps.truncate(CACHE - 1);
         }
-        self.steps.push((dt, d.a, d.b));
+        self.steps.push((dt, cols));
         self.steps.len() - 1
     }
 
-    fn step(&mut self, u: &[f64], dt: f64) {
-        let k = self.discretised(dt);
-        let (_, phi, gamma) = &self.steps[k];
-        let n = self.x.len();
-        if n == 0 {
-            return;
-        }
-        // Column by column over the column-major slices (vectorises; gemv's generic path on
-        // these 7 x 7 blocks does not). The previous state stays in `scratch` for an undo.
-        let y = self.scratch.as_mut_slice();
-        y.fill(0.0);
-        let cols = phi.as_slice().chunks_exact(n).zip(self.x.iter());
-        let inputs = gamma.as_slice().chunks_exact(n).zip(u.iter());
-        for (col, &xj) in cols.chain(inputs) {
-            for (yi, &a) in y.iter_mut().zip(col) {
-                *yi += a * xj;
-            }
-        }
+    /// `x <- Phi x + Gamma u` with the discretisation `k`, column by column.
+    #[inline(always)]
+    fn step_with<O: Ops>(&mut self, o: O, u: &[f64], k: usize) {
         std::mem::swap(&mut self.x, &mut self.scratch);
+        let n = self.n();
+        let cols = self.steps[k].1.as_slice();
+        let x0 = &self.scratch.as_slice()[..n];
+        kernel::combine_with(o, cols, x0, u, self.x.as_mut_slice());
     }
 }
 
@@ -415,7 +356,7 @@ impl Unit {
     fn state_len(&self) -> usize {
         match &self.kind {
             Kind::Modal(m) => 2 * m.lam.len(),
-            Kind::Dense(d) => d.x.len(),
+            Kind::Dense(d) => d.n(),
         }
     }
 
@@ -510,12 +451,29 @@ pub struct UnitInfo {
 #[derive(Clone, Debug)]
 pub struct FastPropagator {
     units: Vec<Unit>,
+    /// Per step length (the nominal one first, at most [`CACHE`]), the packed coefficients
+    /// of every modal unit, one block after the other (one stream for the step's pass).
+    steps: Vec<(f64, Packed)>,
+    /// The index in `steps` of the last step length used.
+    last: usize,
+    /// Every modal unit's modal coordinates, packed one block after the other, and the
+    /// state before the last step (the step writes out of place, so that it can be undone
+    /// by swapping back).
+    q: Packed,
+    q_prev: Packed,
+    /// `y_pat` before the last step.
+    y_prev: [f64; N_POUT],
+    /// A unit's outputs (scratch of the step).
+    y_unit: Vec<f64>,
     /// `x_T = T^T x` (orthogonal symmetry basis).
     basis: DMatrix<f64>,
-    /// `e_tube[k][b]`, its transpose `e_pat[b][k]`, `e_sp[j][a]`.
-    e_tube: [[f64; N_TUBES]; N_TUBES],
-    e_pat: [[f64; N_TUBES]; N_TUBES],
+    /// `e_sp[j][a]`.
     e_sp: [[f64; N_SPEAKERS]; N_SPEAKERS],
+    /// Packed columns (each padded to whole vectors): `e_tube[k][.]` per tube `k` (physical
+    /// to tube patterns) and `e_pat[b][.]` per pattern `b` (`e_pat[b][k] = e_tube[k][b]`,
+    /// patterns to physical).
+    tube_cols: Packed,
+    pat_cols: Packed,
     /// Physical inputs `[v (6), n (12), d (12)]` and their patterns.
     u_phys: [f64; N_PIN],
     u_pat: [f64; N_PIN],
@@ -527,6 +485,35 @@ pub struct FastPropagator {
     owner: [(usize, usize); N_POUT],
     /// Whether the previous buffers hold the state before the last step.
     undoable: bool,
+    /// The instruction set of the kernels.
+    simd: Token,
+    /// Whether `u_us` has feedthrough from the voltages.
+    u_us_reads_v: bool,
+    /// The inputs and result of the last [`prepare`](Self::prepare) while they are still
+    /// valid (nothing it reads changed since): preparing again is then a copy.
+    prepared: Option<Prepared>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+struct Prepared {
+    noise: [u64; N_TUBES],
+    u_sat: u64,
+    u_us: [f64; N_TUBES],
+}
+
+/// Twelve doubles and their padding in vector-aligned storage (a transform's result).
+#[repr(C, align(64))]
+struct Row([f64; 16]);
+
+impl Row {
+    fn zero() -> Row {
+        Row([0.0; 16])
+    }
+}
+
+/// Doubles per packed column of a pattern transform (12 padded to whole vectors).
+fn transform_rows(isa: Isa) -> usize {
+    N_TUBES.div_ceil(isa.lanes()) * isa.lanes()
 }
 
 /// The pattern bases: `e_tube[k][b]` (tube k in tube pattern b), `e_sp[j][a]` (speaker j in
@@ -711,8 +698,18 @@ fn unit_partition(net: &Network, at: &DMatrix<f64>) -> Result<Partition, String>
 }
 
 impl FastPropagator {
-    /// Decomposes the network and prepares the step `dt`.
+    /// Decomposes the network and prepares the step `dt`, for this process's instruction
+    /// set ([`Isa::selected`]).
     pub fn new(net: &Network, dt: f64) -> Result<Self, String> {
+        Self::with_isa(net, dt, Isa::selected())
+    }
+
+    /// Like [`new`](Self::new) with a given instruction set (for comparisons between sets:
+    /// results differ between them in the last bits); an error if the CPU lacks it.
+    pub fn with_isa(net: &Network, dt: f64, isa: Isa) -> Result<Self, String> {
+        let simd = isa
+            .token()
+            .ok_or(format!("this CPU does not run {}", isa.name()))?;
         let ss = &net.ss;
         let Transformed { t, at, bt, ct } = Transformed::of(net);
         let (e_tube, e_sp) = pattern_bases();
@@ -720,20 +717,53 @@ impl FastPropagator {
         let (b_pat, c_pat) = pattern_matrices((&bt, &ct), (&in_idx, &out_idx), &e_tube, &e_sp);
         let feed = feedthrough(ss, &in_idx, &out_idx)?;
         let (feeders, specs) = unit_partition(net, &at)?;
-        let (units, owner) = Self::units(&at, &b_pat, &c_pat, feeders, specs, dt)?;
+        let (mut units, owner) = Self::units(&at, &b_pat, &c_pat, feeders, specs, dt, simd)?;
+        // The modal units' places in the packed buffers.
+        let (mut coef_len, mut q_len, mut max_out) = (0, 0, 0);
+        for u in &mut units {
+            if let Kind::Modal(m) = &mut u.kind {
+                m.coef_at = coef_len;
+                m.q_at = q_len;
+                coef_len += m.shape.coef_len();
+                q_len += m.shape.state_len();
+            }
+            max_out = max_out.max(u.outputs.len());
+        }
+        let rows = transform_rows(isa);
+        let mut tube_cols = Packed::zeros(N_TUBES * rows);
+        let mut pat_cols = Packed::zeros(N_TUBES * rows);
+        for k in 0..N_TUBES {
+            for b in 0..N_TUBES {
+                tube_cols.as_mut_slice()[k * rows + b] = e_tube[k][b];
+                pat_cols.as_mut_slice()[b * rows + k] = e_tube[k][b];
+            }
+        }
+        let u_us_reads_v = feed[POUT_U..]
+            .iter()
+            .any(|f| f.iter().any(|&(i, _)| (PIN_V..PIN_N).contains(&i)));
         let mut p = FastPropagator {
             units,
+            steps: Vec::new(),
+            last: 0,
+            q: Packed::zeros(q_len),
+            q_prev: Packed::zeros(q_len),
+            y_prev: [0.0; N_POUT],
+            y_unit: vec![0.0; max_out],
             basis: t,
-            e_tube,
-            e_pat: std::array::from_fn(|b| std::array::from_fn(|k| e_tube[k][b])),
             e_sp,
+            tube_cols,
+            pat_cols,
             u_phys: [0.0; N_PIN],
             u_pat: [0.0; N_PIN],
             y_pat: [0.0; N_POUT],
             feed,
             owner,
             undoable: false,
+            simd,
+            u_us_reads_v,
+            prepared: None,
         };
+        p.discretised(dt);
         p.refresh_outputs();
         Ok(p)
     }
@@ -747,6 +777,7 @@ impl FastPropagator {
         feeders: Vec<Vec<usize>>,
         specs: Vec<(Vec<usize>, Option<usize>)>,
         dt: f64,
+        simd: Token,
     ) -> Result<(Vec<Unit>, Owners), String> {
         let n = at.nrows();
         let bmax = b_pat.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -801,7 +832,7 @@ impl FastPropagator {
                 c,
                 force_dense: is_feeder,
             };
-            units.push(Self::unit(spec, dt)?);
+            units.push(Self::unit(spec, dt, simd)?);
         }
         if let Some(o) = owner.iter().position(|o| o.0 == usize::MAX) {
             return Err(format!("pattern output {o} is not inside one unit"));
@@ -810,7 +841,7 @@ impl FastPropagator {
         Ok((units, owner))
     }
 
-    fn unit(spec: UnitSpec, dt: f64) -> Result<Unit, String> {
+    fn unit(spec: UnitSpec, dt: f64, simd: Token) -> Result<Unit, String> {
         let UnitSpec {
             span,
             nr,
@@ -912,17 +943,15 @@ impl FastPropagator {
                 }
                 let b_f = cplx(b.rows(nr, nf).into_owned());
                 vinv_b -= &ytil * b_f;
-                let c_feed = (0..outputs.len())
-                    .map(|o| {
-                        (0..nf)
-                            .map(|i| {
-                                (0..m)
-                                    .map(|j| weight[j] * (cv[(o, j)] * ytil[(j, i)]).re)
-                                    .sum()
-                            })
-                            .collect()
-                    })
-                    .collect();
+                let rows_f = nf.div_ceil(simd.isa().lanes()) * simd.isa().lanes();
+                let mut c_feed = Packed::zeros(outputs.len() * rows_f);
+                for o in 0..outputs.len() {
+                    for i in 0..nf {
+                        c_feed.as_mut_slice()[o * rows_f + i] = (0..m)
+                            .map(|j| weight[j] * (cv[(o, j)] * ytil[(j, i)]).re)
+                            .sum();
+                    }
+                }
                 feed = Some(ModalFeed {
                     unit: fu,
                     states: span[nr..].to_vec(),
@@ -946,12 +975,8 @@ impl FastPropagator {
                         .collect()
                 })
                 .collect();
-            let shape = kernel::Shape {
-                modes: m,
-                inputs: vinv_b.ncols(),
-                outputs: outputs.len(),
-            };
-            let mut md = Modal {
+            let shape = kernel::Shape::new(m, vinv_b.ncols(), outputs.len(), simd.isa());
+            let md = Modal {
                 lam,
                 v,
                 vinv,
@@ -960,31 +985,17 @@ impl FastPropagator {
                 c_re,
                 c_imn,
                 feed,
-                steps: Vec::new(),
                 shape,
-                q: vec![f64x4::ZERO; shape.state_len()],
-                y: vec![0.0; outputs.len()],
-                prev: ModalPrev {
-                    q: vec![f64x4::ZERO; shape.state_len()],
-                    y: vec![0.0; outputs.len()],
-                },
+                coef_at: 0,
+                q_at: 0,
             };
-            md.discretised(dt);
             Some(md)
         });
         let (states, kind) = match modal {
             Some(md) => (span[..nr].to_vec(), Kind::Modal(Box::new(md))),
             None => {
                 // Dense over the whole span (its own copy of any feeder states).
-                let ns = span.len();
-                let mut d = Dense {
-                    x: DVector::zeros(ns),
-                    scratch: DVector::zeros(ns),
-                    a: a.clone(),
-                    b: b.clone(),
-                    c: c.clone(),
-                    steps: Vec::new(),
-                };
+                let mut d = Dense::new(a.clone(), b.clone(), c.clone(), simd.isa());
                 d.discretised(dt);
                 (span.clone(), Kind::Dense(Box::new(d)))
             }
@@ -1000,6 +1011,11 @@ impl FastPropagator {
             residual: resid,
             kind,
         })
+    }
+
+    /// The instruction set the modal units run with.
+    pub fn isa(&self) -> Isa {
+        self.simd.isa()
     }
 
     /// Per-unit sizes, conditioning and kind.
@@ -1034,123 +1050,282 @@ impl FastPropagator {
 
     /// Speaker voltages, held until changed.
     pub fn set_voltages(&mut self, v: &[f64; N_SPEAKERS]) {
+        let old = &self.u_phys[PIN_V..PIN_V + N_SPEAKERS];
+        if old.iter().zip(v).all(|(a, b)| a.to_bits() == b.to_bits()) {
+            return;
+        }
+        if self.u_us_reads_v {
+            self.prepared = None;
+        }
         self.u_phys[PIN_V..PIN_V + N_SPEAKERS].copy_from_slice(v);
         for a in 0..N_SPEAKERS {
             self.u_pat[PIN_V + a] = (0..N_SPEAKERS).map(|j| self.e_sp[j][a] * v[j]).sum();
         }
     }
 
-    /// Tube-pattern inputs from physical ones: `x_b = sum_k e_tube[k][b] x_k`, accumulated
-    /// row by row (`e_tube[k]` is contiguous over the patterns, so this vectorises).
-    fn set_tube_inputs(&mut self, base: usize, x: &[f64; N_TUBES]) {
+    /// Tube-pattern inputs from physical ones: `x_b = sum_k e_tube[k][b] x_k`.
+    #[inline(always)]
+    fn set_tube_inputs_with<O: Ops>(&mut self, o: O, base: usize, x: &[f64; N_TUBES]) {
         self.u_phys[base..base + N_TUBES].copy_from_slice(x);
-        let mut acc = [0.0; N_TUBES];
+        let mut acc = Row::zero();
         if x.iter().any(|&v| v != 0.0) {
-            for (e, &xk) in self.e_tube.iter().zip(x) {
-                for (a, &eb) in acc.iter_mut().zip(e) {
-                    *a += eb * xk;
-                }
-            }
+            let rows = self.tube_cols.len() / N_TUBES;
+            kernel::combine_with(o, self.tube_cols.as_slice(), x, &[], &mut acc.0[..rows]);
         }
-        self.u_pat[base..base + N_TUBES].copy_from_slice(&acc);
+        self.u_pat[base..base + N_TUBES].copy_from_slice(&acc.0[..N_TUBES]);
     }
 
     /// Physical outputs (`base` 0: `p_mic`, `POUT_U`: `u_us`) with feedthrough:
-    /// `y_k = sum_b e_pat[b][k] y_b + D u`, accumulated pattern by pattern.
-    fn outputs(&self, base: usize, y: &mut [f64; N_TUBES]) {
-        let mut acc = [0.0; N_TUBES];
-        for (e, &yb) in self.e_pat.iter().zip(&self.y_pat[base..base + N_TUBES]) {
-            for (a, &ek) in acc.iter_mut().zip(e) {
-                *a += ek * yb;
-            }
-        }
-        for (k, a) in acc.iter_mut().enumerate() {
+    /// `y_k = sum_b e_pat[b][k] y_b + D u`.
+    #[inline(always)]
+    fn outputs_with<O: Ops>(&self, o: O, base: usize, y: &mut [f64; N_TUBES]) {
+        let mut acc = Row::zero();
+        let rows = self.pat_cols.len() / N_TUBES;
+        let yb = &self.y_pat[base..base + N_TUBES];
+        kernel::combine_with(o, self.pat_cols.as_slice(), yb, &[], &mut acc.0[..rows]);
+        for (k, a) in acc.0[..N_TUBES].iter_mut().enumerate() {
             for &(i, v) in &self.feed[base + k] {
                 *a += v * self.u_phys[i];
             }
         }
-        *y = acc;
+        y.copy_from_slice(&acc.0[..N_TUBES]);
     }
 
     /// Sets the noise, computes `u_us` (with zero excess) and sets the dead-zone excess.
     pub fn prepare(&mut self, noise: &[f64], u_sat: f64, u_us: &mut [f64; N_TUBES]) {
         let mut nz = [0.0; N_TUBES];
         nz.copy_from_slice(&noise[..N_TUBES]);
-        self.set_tube_inputs(PIN_N, &nz);
-        // u_us has no feedthrough from the excess (checked at construction), so the previous
-        // excess may stay set while u_us is evaluated.
-        self.outputs(POUT_U, u_us);
-        let d = u_us.map(|uu| uu - uu.clamp(-u_sat, u_sat));
-        self.set_tube_inputs(PIN_D, &d);
+        let key = (nz.map(f64::to_bits), u_sat.to_bits());
+        if let Some(p) = &self.prepared {
+            if (p.noise, p.u_sat) == key {
+                *u_us = p.u_us;
+                return;
+            }
+        }
+        struct Run<'a> {
+            p: &'a mut FastPropagator,
+            noise: &'a [f64; N_TUBES],
+            u_sat: f64,
+            u_us: &'a mut [f64; N_TUBES],
+        }
+        impl Kernel for Run<'_> {
+            type Output = ();
+            #[inline(always)]
+            fn run<O: Ops>(self, o: O) {
+                self.p.set_tube_inputs_with(o, PIN_N, self.noise);
+                // u_us has no feedthrough from the excess (checked at construction), so the
+                // previous excess may stay set while u_us is evaluated.
+                self.p.outputs_with(o, POUT_U, self.u_us);
+                let s = self.u_sat;
+                let d = self.u_us.map(|uu| uu - uu.clamp(-s, s));
+                self.p.set_tube_inputs_with(o, PIN_D, &d);
+            }
+        }
+        let simd = self.simd;
+        simd.run(Run {
+            p: self,
+            noise: &nz,
+            u_sat,
+            u_us,
+        });
+        self.prepared = Some(Prepared {
+            noise: key.0,
+            u_sat: key.1,
+            u_us: *u_us,
+        });
     }
 
     /// Microphone pressures with the current inputs.
     pub fn p_mic(&self, p: &mut [f64; N_TUBES]) {
-        self.outputs(0, p);
+        struct Run<'a>(&'a FastPropagator, &'a mut [f64; N_TUBES]);
+        impl Kernel for Run<'_> {
+            type Output = ();
+            #[inline(always)]
+            fn run<O: Ops>(self, o: O) {
+                self.0.outputs_with(o, 0, self.1)
+            }
+        }
+        self.simd.run(Run(self, p));
+    }
+
+    /// The discretisation index of `dt` (computed for every unit if new; the dense units
+    /// keep their own caches, in the same order).
+    fn discretised(&mut self, dt: f64) -> usize {
+        if self.steps.get(self.last).is_some_and(|s| s.0 == dt) {
+            return self.last;
+        }
+        if let Some(k) = self.steps.iter().position(|s| s.0 == dt) {
+            self.last = k;
+            return k;
+        }
+        let mut coef = Packed::zeros(
+            self.units
+                .iter()
+                .map(|u| match &u.kind {
+                    Kind::Modal(m) => m.shape.coef_len(),
+                    Kind::Dense(_) => 0,
+                })
+                .sum(),
+        );
+        if self.steps.len() >= CACHE {
+            self.steps.truncate(CACHE - 1);
+        }
+        let k = self.steps.len();
+        for u in &mut self.units {
+            match &mut u.kind {
+                Kind::Modal(m) => {
+                    let c = m.coefficients(dt);
+                    coef.as_mut_slice()[m.coef_at..m.coef_at + c.len()]
+                        .copy_from_slice(c.as_slice());
+                }
+                Kind::Dense(d) => {
+                    let kd = d.discretised(dt);
+                    debug_assert_eq!(kd, k, "the caches evict alike");
+                }
+            }
+        }
+        self.steps.push((dt, coef));
+        self.last = k;
+        k
     }
 
     /// Exact step over `dt` with the inputs held. Returns whether the new state is finite
     /// (from the outputs: a non-finite mode makes every output sum it enters non-finite, so
     /// only units without outputs are checked directly).
     pub fn step(&mut self, dt: f64) -> bool {
-        for unit in &mut self.units {
-            for (x, &i) in unit.u.iter_mut().zip(&unit.inputs) {
-                *x = self.u_pat[i];
-            }
-            match &mut unit.kind {
-                Kind::Modal(m) => m.step(&unit.u, dt),
-                Kind::Dense(d) => d.step(&unit.u, dt),
+        let k = self.discretised(dt);
+        std::mem::swap(&mut self.q, &mut self.q_prev);
+        self.y_prev = self.y_pat;
+        // Every unit in one pass over one stream of coefficients, in one SIMD context (a
+        // call per unit costs more than the smaller units' arithmetic).
+        struct Run<'a> {
+            units: &'a mut [Unit],
+            u_pat: &'a [f64; N_PIN],
+            coef: &'a [f64],
+            q0: &'a [f64],
+            q: &'a mut [f64],
+            y_pat: &'a mut [f64; N_POUT],
+            y_unit: &'a mut [f64],
+            k: usize,
+        }
+        impl Kernel for Run<'_> {
+            type Output = ();
+            #[inline(always)]
+            fn run<O: Ops>(self, o: O) {
+                for i in 0..self.units.len() {
+                    let (before, rest) = self.units.split_at_mut(i);
+                    let unit = &mut rest[0];
+                    for i in 0..unit.inputs.len() {
+                        unit.u[i] = self.u_pat[unit.inputs[i]];
+                    }
+                    match &mut unit.kind {
+                        Kind::Modal(m) => {
+                            let y = &mut self.y_unit[..m.shape.outputs];
+                            kernel::step_with(
+                                o,
+                                m.shape,
+                                m.coef(self.coef),
+                                &unit.u,
+                                m.q(self.q0),
+                                m.q_mut(self.q),
+                                feed_of(m.feed.as_ref(), before),
+                                y,
+                            );
+                            for r in 0..unit.outputs.len() {
+                                self.y_pat[unit.outputs[r]] = y[r];
+                            }
+                        }
+                        Kind::Dense(d) => d.step_with(o, &unit.u, self.k),
+                    }
+                }
             }
         }
+        self.simd.run(Run {
+            units: &mut self.units,
+            u_pat: &self.u_pat,
+            coef: self.steps[k].1.as_slice(),
+            q0: self.q_prev.as_slice(),
+            q: self.q.as_mut_slice(),
+            y_pat: &mut self.y_pat,
+            y_unit: &mut self.y_unit,
+            k,
+        });
+        self.dense_outputs();
         self.undoable = true;
-        self.refresh_outputs();
+        self.prepared = None;
+        let q = self.q.as_slice();
         self.y_pat.iter().all(|v| v.is_finite())
             && self.units.iter().all(|u| match &u.kind {
-                Kind::Modal(m) => !m.y.is_empty() || m.is_finite(),
-                Kind::Dense(d) => d.x.iter().all(|v| v.is_finite()),
+                Kind::Modal(m) => !u.outputs.is_empty() || kernel::is_finite(m.q(q)),
+                Kind::Dense(d) => kernel::is_finite(d.x.as_slice()),
             })
     }
 
-    /// Undoes the last [`step`](Self::step) (O(1): every unit swaps back to its previous
-    /// buffers). Returns false, changing nothing, when the state was set since.
+    /// Undoes the last [`step`](Self::step) (O(1): back to the previous buffers). Returns
+    /// false, changing nothing, when the state was set since.
     pub fn undo(&mut self) -> bool {
         if !self.undoable {
             return false;
         }
+        std::mem::swap(&mut self.q, &mut self.q_prev);
         for unit in &mut self.units {
-            match &mut unit.kind {
-                Kind::Modal(m) => m.undo(),
-                Kind::Dense(d) => std::mem::swap(&mut d.x, &mut d.scratch),
+            if let Kind::Dense(d) = &mut unit.kind {
+                std::mem::swap(&mut d.x, &mut d.scratch);
             }
         }
+        self.y_pat = self.y_prev;
         self.undoable = false;
-        self.refresh_outputs();
+        self.prepared = None;
         true
     }
 
-    fn refresh_outputs(&mut self) {
-        let units = &self.units;
-        for unit in units {
-            match &unit.kind {
-                Kind::Modal(m) => {
-                    let xf: &[f64] = match &m.feed {
-                        Some(f) => match &units[f.unit].kind {
-                            Kind::Dense(d) => d.x.as_slice(),
-                            Kind::Modal(_) => unreachable!("feeders are dense"),
-                        },
-                        None => &[],
-                    };
-                    for (r, &o) in unit.outputs.iter().enumerate() {
-                        self.y_pat[o] = m.output(r, xf);
-                    }
+    /// The pattern outputs of the dense units (`C x`; none in the symmetric rig).
+    fn dense_outputs(&mut self) {
+        for unit in &self.units {
+            if let Kind::Dense(d) = &unit.kind {
+                for (r, &o) in unit.outputs.iter().enumerate() {
+                    let row = d.c.row(r);
+                    self.y_pat[o] = row.iter().zip(d.x()).map(|(a, b)| a * b).sum();
                 }
-                Kind::Dense(d) => {
-                    for (r, &o) in unit.outputs.iter().enumerate() {
-                        self.y_pat[o] = d.c.row(r).dot(&d.x.transpose());
+            }
+        }
+    }
+
+    /// All pattern outputs from the state (after it was set), in the order the step sums
+    /// them.
+    fn refresh_outputs(&mut self) {
+        struct Run<'a> {
+            units: &'a [Unit],
+            coef: &'a [f64],
+            q: &'a [f64],
+            y_pat: &'a mut [f64; N_POUT],
+            y_unit: &'a mut [f64],
+        }
+        impl Kernel for Run<'_> {
+            type Output = ();
+            #[inline(always)]
+            fn run<O: Ops>(self, o: O) {
+                for (i, unit) in self.units.iter().enumerate() {
+                    if let Kind::Modal(m) = &unit.kind {
+                        let y = &mut self.y_unit[..m.shape.outputs];
+                        let feed = feed_of(m.feed.as_ref(), &self.units[..i]);
+                        kernel::outputs_with(o, m.shape, m.coef(self.coef), m.q(self.q), feed, y);
+                        for (&o, &v) in unit.outputs.iter().zip(y.iter()) {
+                            self.y_pat[o] = v;
+                        }
                     }
                 }
             }
         }
+        // Every step length has the same output rows.
+        self.simd.run(Run {
+            units: &self.units,
+            coef: self.steps[0].1.as_slice(),
+            q: self.q.as_slice(),
+            y_pat: &mut self.y_pat,
+            y_unit: &mut self.y_unit,
+        });
+        self.dense_outputs();
     }
 
     /// The state as a flat vector (modal coordinates as re, im pairs; dense units as is).
@@ -1166,22 +1341,22 @@ impl FastPropagator {
         for u in &self.units {
             match &u.kind {
                 Kind::Modal(m) => {
-                    for j in 0..m.lam.len() {
-                        let (re, im) = m.mode(j);
+                    for (re, im) in kernel::modes(m.shape, m.q(self.q.as_slice())) {
                         s.push(re);
                         s.push(im);
                     }
                 }
-                Kind::Dense(d) => s.extend(d.x.iter()),
+                Kind::Dense(d) => s.extend(d.x()),
             }
         }
     }
 
     /// Whether every state is finite.
     pub fn is_finite(&self) -> bool {
+        let q = self.q.as_slice();
         self.units.iter().all(|u| match &u.kind {
-            Kind::Modal(m) => m.is_finite(),
-            Kind::Dense(d) => d.x.iter().all(|v| v.is_finite()),
+            Kind::Modal(m) => kernel::is_finite(m.q(q)),
+            Kind::Dense(d) => kernel::is_finite(d.x.as_slice()),
         })
     }
 
@@ -1190,7 +1365,6 @@ impl FastPropagator {
     }
 
     pub fn set_state(&mut self, s: &[f64]) -> Result<(), String> {
-        self.undoable = false;
         if s.len() != self.state_len() {
             return Err(format!(
                 "state has {} entries, the fast plant {}",
@@ -1198,21 +1372,23 @@ impl FastPropagator {
                 self.state_len()
             ));
         }
+        self.undoable = false;
+        self.prepared = None;
         let mut off = 0;
         for u in &mut self.units {
             match &mut u.kind {
                 Kind::Modal(m) => {
                     // Zero the padding too (a non-finite input of a failed step reaches it).
-                    m.q.fill(f64x4::ZERO);
+                    let q = m.q_mut(self.q.as_mut_slice());
+                    q.fill(0.0);
                     for j in 0..m.lam.len() {
-                        kernel::set(&mut m.q, j, s[off + 2 * j], s[off + 2 * j + 1]);
+                        kernel::set(m.shape, q, j, s[off + 2 * j], s[off + 2 * j + 1]);
                     }
-                    m.refresh();
                     off += 2 * m.lam.len();
                 }
                 Kind::Dense(d) => {
-                    let n = d.x.len();
-                    d.x.copy_from_slice(&s[off..off + n]);
+                    let n = d.n();
+                    d.set_x(&s[off..off + n]);
                     off += n;
                 }
             }
@@ -1230,8 +1406,8 @@ impl FastPropagator {
         // Feeders come first, so their states are in `xt` when a modal unit needs them.
         for u in &self.units {
             let x = match &u.kind {
-                Kind::Modal(m) => m.physical(&feeder_state(m, &xt)),
-                Kind::Dense(d) => d.x.clone(),
+                Kind::Modal(m) => m.physical(self.q.as_slice(), &feeder_state(m, &xt)),
+                Kind::Dense(d) => DVector::from_column_slice(d.x()),
             };
             for (i, &s) in u.states.iter().enumerate() {
                 if !done[s] {
@@ -1333,14 +1509,15 @@ impl FastPropagator {
     /// Sets the state from symmetry-basis coordinates `x_T = T^T x`.
     pub(crate) fn set_symmetry_state(&mut self, xt: &DVector<f64>) {
         self.undoable = false;
+        self.prepared = None;
         for u in &mut self.units {
             let xs = DVector::from_iterator(u.states.len(), u.states.iter().map(|&s| xt[s]));
             match &mut u.kind {
                 Kind::Modal(m) => {
                     let xf = feeder_state(m, xt);
-                    m.set_physical(&xs, &xf)
+                    m.set_physical(self.q.as_mut_slice(), &xs, &xf)
                 }
-                Kind::Dense(d) => d.x.copy_from(&xs),
+                Kind::Dense(d) => d.set_x(xs.as_slice()),
             }
         }
         self.refresh_outputs();
@@ -1354,13 +1531,10 @@ impl FastPropagator {
             .iter()
             .map(|u| match &u.kind {
                 Kind::Modal(m) => {
-                    let feed = m
-                        .feed
-                        .as_ref()
-                        .map_or(0, |f| f.c_feed.iter().map(Vec::len).sum::<usize>());
-                    LANES_F64 * (m.steps[0].coef.len() + m.q.len()) + feed
+                    let feed = m.feed.as_ref().map_or(0, |f| f.c_feed.len());
+                    m.shape.coef_len() + m.shape.state_len() + feed
                 }
-                Kind::Dense(d) => d.a.len() + d.b.len() + d.c.len() + d.x.len(),
+                Kind::Dense(d) => d.steps[0].1.len() + d.c.len() + d.x.len(),
             })
             .sum();
         8 * f64s
@@ -1392,7 +1566,7 @@ impl FastPropagator {
                     }
                 }
                 Kind::Dense(d) => {
-                    let n = d.x.len();
+                    let n = d.n();
                     f += 2 * n * (n + active) + 2 * n * u.outputs.len();
                 }
             }

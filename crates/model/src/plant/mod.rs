@@ -8,6 +8,7 @@ mod kernel;
 pub mod modes;
 pub mod noise;
 pub mod sim;
+pub mod simd;
 
 pub use config::{PlantConfig, Propagation};
 pub use sim::{Plant, PlantState};

@@ -11,7 +11,7 @@
 
 use rijke::experiment::scenario::{run_in_process, Scenario, STEP};
 use rijke::experiment::through_master;
-use rijke_master::{Fmu, InstanceOptions};
+use rijke_master::{Fmu, InstanceOptions, Value};
 use rijke_model::control::design::design;
 use rijke_model::lti::c2d::c2d_zoh;
 use rijke_model::lti::eig::eigenvalues;
@@ -364,6 +364,49 @@ fn main() {
         format!("{rtf:.1}x real time"),
     );
 
+    // The same loop as users run it: a fresh `rijke cosim` process, with its defaults (every
+    // output recorded to CSV) and with one recorded variable; medians of 5, interleaved.
+    let out = std::env::temp_dir().join(format!("rijke-perf-{}", std::process::id()));
+    std::fs::create_dir_all(&out).unwrap();
+    let cosim = |record: Option<&str>| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_rijke"));
+        c.arg("cosim").arg(&plant_fmu).arg(&ctrl_fmu);
+        c.args(["--stop", "15", "--step", "1.220703125e-4", "--out"]);
+        c.arg(out.join("cosim.csv"));
+        if let Some(r) = record {
+            c.args(["--record", r]);
+        }
+        let t = Instant::now();
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        t.elapsed()
+    };
+    let (mut all, mut one) = (Vec::new(), Vec::new());
+    for _ in 0..RUNS {
+        all.push(cosim(None));
+        one.push(cosim(Some("AnnularRijke.p_mic[3]")));
+    }
+    let csv_mb = std::fs::metadata(out.join("cosim.csv")).map_or(0.0, |m| m.len() as f64 / 1e6);
+    cosim(None);
+    let csv_all_mb = std::fs::metadata(out.join("cosim.csv")).map_or(0.0, |m| m.len() as f64 / 1e6);
+    let _ = std::fs::remove_dir_all(&out);
+    let (w_all, w_one) = (median_us(all, 1) / 1e6, median_us(one, 1) / 1e6);
+    row(
+        "rijke cosim, 15 s, defaults: all outputs (process)",
+        format!("{w_all:.2} s wall"),
+        format!("{:.1}x rt; {csv_all_mb:.0} MB CSV", 15.0 / w_all),
+    );
+    row(
+        "  --record 'AnnularRijke.p_mic[3]' (process)",
+        format!("{w_one:.2} s wall"),
+        format!("{:.1}x rt; {csv_mb:.1} MB CSV", 15.0 / w_one),
+    );
+    row(
+        "  defaults / one recorded variable",
+        format!("{:.2}x", w_all / w_one),
+        format!("median of {RUNS}"),
+    );
+
     // Accuracy of the fast path: the same closed loop in process with the exact reference
     // propagation (0 to 5 s: growth into saturation, cos 6 control from 4 s).
     let mut short = Scenario::simulation();
@@ -558,6 +601,53 @@ fn main() {
             build * 1e3,
             us_asym / us_step
         ),
+    );
+    // A general asymmetry through the plant FMU: all 12 tubes different (heat-release gain
+    // +-0.5 %, length +-0.3 %), ExitInitializationMode and doStep against the symmetric FMU.
+    let nominal_tubes = RigParams::hot().tubes;
+    let mut builds = Vec::new();
+    let mut steps = Vec::new();
+    for _ in 0..RUNS {
+        let mut i = pf
+            .instantiate(
+                "bench-asym",
+                InstanceOptions {
+                    logging_on: false,
+                    sink: None,
+                },
+            )
+            .unwrap();
+        i.setup_experiment(None, 0.0, None).unwrap();
+        i.enter_initialization_mode().unwrap();
+        for (k, t) in nominal_tubes.iter().enumerate() {
+            let x = ((k as f64 + 1.0) * 2.1).sin();
+            let y = ((k as f64 + 1.0) * 1.3).cos();
+            let set = |i: &mut rijke_master::Instance, q: &str, v: f64| {
+                i.set(&format!("{q}[{}]", k + 1), &Value::Real(v)).unwrap()
+            };
+            set(&mut i, "tube_heat_gain", t.heat_gain * (1.0 + 0.005 * x));
+            set(&mut i, "tube_Lt", t.lt * (1.0 + 0.003 * y));
+        }
+        let t = Instant::now();
+        i.exit_initialization_mode().unwrap();
+        builds.push(t.elapsed());
+        let t = Instant::now();
+        for k in 0..n {
+            i.do_step(k as f64 * STEP, STEP).unwrap();
+        }
+        steps.push(t.elapsed());
+    }
+    let build_general = median_us(builds, 1) / 1e6;
+    let us_general = median_us(steps, n);
+    row(
+        "general asymmetry, 12 tubes differ: ExitInitializationMode",
+        format!("{:.0} ms", build_general * 1e3),
+        format!("median of {RUNS}"),
+    );
+    row(
+        "  its FMU doStep (0-1 s) / symmetric FMU doStep",
+        format!("{us_general:.2} us"),
+        format!("{:.1}x symmetric", us_general / us_step),
     );
     let (_, _, build_r, us_ref) = time_asym(
         PlantConfig {

@@ -1,0 +1,1 @@
+//! Intentionally empty: this crate only exists for its dependency features (see Cargo.toml).

@@ -150,6 +150,10 @@ fn sample_refuses_bad_spec_values_naming_them() {
         ),
         (serde_json::json!({"a0": [1, 2, 3]}), "unknown field `a0`"),
         (
+            serde_json::json!({"controllers": "mine"}),
+            "controllers = 'mine': must be 'nominal' or 'own'",
+        ),
+        (
             serde_json::json!({"plant_fmu": "/nonexistent/AnnularRijke.fmu"}),
             "/nonexistent/AnnularRijke.fmu: no such FMU",
         ),
@@ -245,4 +249,30 @@ fn nominal_samples_reach_the_known_limit_cycles_and_the_controllers_stabilise_th
             );
         }
     }
+}
+
+/// `"controllers": "own"`: the sample designs controllers for its own (asymmetric) rig and
+/// closes the loop with them: stable, and not the nominal run.
+#[test]
+fn a_sample_with_its_own_design_closes_the_loop_with_it() {
+    let gains: Vec<f64> = (0..12).map(|k| 0.005 * ((k as f64) * 2.1).sin()).collect();
+    let base = serde_json::json!({"open_loop_s": 3.0, "closed_loop_s": 2.0,
+        "deviations": {"heat_gain": gains}});
+    let mut own = base.clone();
+    own["controllers"] = "own".into();
+    let (r_nom, r_own) = (
+        row(&sample(&spec(base), &[])),
+        row(&sample(&spec(own), &[])),
+    );
+    assert_eq!(r_nom["controllers"], "nominal", "{r_nom}");
+    assert!(r_nom["design_s"].is_null(), "{r_nom}");
+    assert_eq!(r_own["controllers"], "own", "{r_own}");
+    assert!(r_own["design_s"].as_f64().unwrap() > 0.0, "{r_own}");
+    for r in [&r_nom, &r_own] {
+        assert_eq!(r["status"], "ok", "{r}");
+        assert_eq!(r["cl_stable"], true, "{r}");
+    }
+    // The same rig and noise: only the controllers differ.
+    assert_eq!(r_nom["ol_m6c_pa"], r_own["ol_m6c_pa"]);
+    assert_ne!(r_nom["cl_end_m6c_pa"], r_own["cl_end_m6c_pa"]);
 }

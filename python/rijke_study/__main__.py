@@ -29,6 +29,9 @@ def parser():
     p.add_argument("--a0", default="50,50,100", metavar="A5C,A5S,A6C",
                    help="initial amplitudes along the unstable eigenvectors (Pa)")
     p.add_argument("--noise-rms", type=float, default=1e-5, help="grid noise RMS (m/s)")
+    p.add_argument("--controllers", default="nominal", metavar="nominal|own",
+                   help="the closed loop's controllers: the nominal design (default) or one "
+                        "designed for each sampled rig (about 10 s more per sample)")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--workers", type=int, default=2,
@@ -52,7 +55,8 @@ def main(argv=None):
     try:
         spec = StudySpec(samples=a.samples, seed=a.seed, points=tuple(parse_sigmas(a.sigma)),
                          open_loop_s=a.duration, closed_loop_s=a.closed_loop,
-                         a0_pa=parse_a0(a.a0), noise_rms=a.noise_rms)
+                         a0_pa=parse_a0(a.a0), noise_rms=a.noise_rms,
+                         controllers=a.controllers)
         if not a.sequential and a.scheduler is None and a.workers < 1:
             raise SpecError("--workers %d: must be at least 1" % a.workers)
         runner.find_rijke(a.rijke)

@@ -1,6 +1,6 @@
 """The study's figures, written into the output directory:
 
-  probabilities.png  probability of closed-loop stability under the nominal controllers and
+  probabilities.png  probability of closed-loop stability under the study's controllers and
                      of each open-loop limit-cycle type against sigma (a bar chart for a
                      single sigma point), with 95 % Wilson intervals
   reduction_db.png   histogram of the dB reduction at microphone 3, one per sigma point
@@ -45,7 +45,8 @@ def draw(spec, df, out):
     out = Path(out)
     ok = df[df["status"] == "ok"] if len(df) else df
     q, xs = _axis(spec)
-    series = [("stable (closed loop)", lambda r: r["cl_stable"].astype(bool))]
+    series = [("stable (closed loop, %s controllers)" % spec.controllers,
+                lambda r: r["cl_stable"].astype(bool))]
     series += [("open loop: %s" % t, (lambda t: lambda r: r["ol_type"] == t)(t)) for t in OL_TYPES]
 
     fig, ax = plt.subplots(figsize=(8, 5))
@@ -97,7 +98,8 @@ def draw(spec, df, out):
         lab = ", ".join("%s %g" % kv for kv in sorted(sig.items()))
         ax.hist(r, bins=max(5, min(40, len(r) // 4)), histtype="step", linewidth=1.5,
                 label="sigma %s (median %.1f dB, %d samples)" % (lab, r.median(), len(r)))
-    ax.set_xlabel("reduction of the PSD peak at microphone 3 (dB), nominal controllers")
+    ax.set_xlabel("reduction of the PSD peak at microphone 3 (dB), %s controllers"
+                  % spec.controllers)
     ax.set_ylabel("samples")
     ax.set_title("Distribution of the dB reduction", fontsize=10)
     if ax.get_legend_handles_labels()[0]:

@@ -30,6 +30,8 @@ MIN_OPEN_LOOP_S = 1.0
 MIN_CLOSED_LOOP_S = 0.5
 MAX_RUN_S = 600.0
 MAX_NOISE_SEED = 2**31 - 1
+# Which controllers close the loop (`rijke sample`'s "controllers").
+CONTROLLERS = ("nominal", "own")
 
 
 class SpecError(ValueError):
@@ -89,6 +91,8 @@ class StudySpec:
     closed_loop_s: float
     a0_pa: tuple = (50.0, 50.0, 100.0)
     noise_rms: float = 1e-5
+    # "nominal": the symmetric rig's controllers; "own": each sample designs its own.
+    controllers: str = "nominal"
     version: int = field(default=1)
 
     def __post_init__(self):
@@ -109,6 +113,8 @@ class StudySpec:
             "closed_loop_s": self.closed_loop_s,
             "a0_pa": list(self.a0_pa),
             "noise_rms": self.noise_rms,
+            # Only when not the default: a nominal study's spec.json stays as before.
+            **({"controllers": self.controllers} if self.controllers != "nominal" else {}),
         }
 
     @classmethod
@@ -121,6 +127,7 @@ class StudySpec:
             closed_loop_s=d["closed_loop_s"],
             a0_pa=tuple(d["a0_pa"]),
             noise_rms=d["noise_rms"],
+            controllers=d.get("controllers", "nominal"),
             version=d.get("version", 1),
         )
 
@@ -166,6 +173,9 @@ def check(spec):
                         % (spec.a0_pa,))
     if not (math.isfinite(spec.noise_rms) and spec.noise_rms >= 0):
         raise SpecError("--noise-rms %r: must be >= 0" % (spec.noise_rms,))
+    if spec.controllers not in CONTROLLERS:
+        raise SpecError("--controllers %r: must be one of %s"
+                        % (spec.controllers, ", ".join(CONTROLLERS)))
 
 
 def parse_a0(text):
@@ -211,4 +221,6 @@ def sample_spec(spec, point, index):
         "noise_seed": noise_seed,
         "noise_rms": float(spec.noise_rms),
     }
+    if spec.controllers != "nominal":
+        rijke["controllers"] = spec.controllers
     return rijke, ident

@@ -20,11 +20,14 @@ The spec (JSON):
    \"open_loop_s\": 10, \"closed_loop_s\": 3,
    \"a0_pa\": [50, 50, 100], \"noise_seed\": 1, \"noise_rms\": 1e-5,
    \"plant_fmu\": \"target/fmu/2.0/AnnularRijke.fmu\",
-   \"controller_fmu\": \"target/fmu/2.0/ModalLQG.fmu\"}
+   \"controller_fmu\": \"target/fmu/2.0/ModalLQG.fmu\",
+   \"controllers\": \"nominal\"}
 deviations: relative, tube k's value is nominal x (1 + d[k]), for any of
 Lt, xg, xm, Rt, T_us, T_ds, ct, heat_gain (the plant FMU's tube_<Q>[k]).
 Everything but open_loop_s and closed_loop_s is optional (defaults as shown).
-All three controllers switch on at open_loop_s.
+All three controllers switch on at open_loop_s: the nominal design that
+controller_fmu carries, or with \"controllers\": \"own\" a design for the sampled
+rig (the paper's weights, as `rijke design --params`; about 10 s more).
 Exit status: 0 with the row, 3 when the rig is not physical (a row with status
 'invalid_rig' and the reason), 1 on any other error (bad spec, missing FMU).")]
 pub struct SampleArgs {

@@ -33,6 +33,7 @@ use super::report::{mode_decay, spectra, LAST_WINDOW};
 use super::scenario::Scenario;
 use super::through_master::{self, start, PLANT};
 use rijke_master::StartValue;
+use rijke_model::control::{design_with_options, DesignOptions};
 use rijke_model::plant::modes::{m5_split_hz, unstable_modes, ModeNear};
 use rijke_model::plant::PlantConfig;
 use rijke_model::rig::params::{Tube, N_TUBES};
@@ -164,6 +165,26 @@ struct SpecJson {
     noise_rms: Option<f64>,
     plant_fmu: Option<PathBuf>,
     controller_fmu: Option<PathBuf>,
+    controllers: Option<String>,
+}
+
+/// The controllers a sample's closed loop runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Controllers {
+    /// The nominal (symmetric rig's) design, as `controller_fmu` carries it.
+    Nominal,
+    /// A design for the sampled rig itself (`rijke design --params`, the paper's weights),
+    /// carried by a copy of `controller_fmu`.
+    Own,
+}
+
+impl Controllers {
+    pub fn name(self) -> &'static str {
+        match self {
+            Controllers::Nominal => "nominal",
+            Controllers::Own => "own",
+        }
+    }
 }
 
 /// One sample: the rig's relative per-tube deviations and the run.
@@ -180,6 +201,7 @@ pub struct SampleSpec {
     pub noise_rms: f64,
     pub plant_fmu: PathBuf,
     pub controller_fmu: PathBuf,
+    pub controllers: Controllers,
 }
 
 /// Where `rijke package` writes the FMI 2.0 FMUs (relative to the working directory).
@@ -252,8 +274,18 @@ impl SampleSpec {
         if noise_rms < 0.0 {
             return Err(format!("noise_rms = {noise_rms}: must be >= 0"));
         }
+        let controllers = match j.controllers.as_deref() {
+            None | Some("nominal") => Controllers::Nominal,
+            Some("own") => Controllers::Own,
+            Some(other) => {
+                return Err(format!(
+                    "controllers = '{other}': must be 'nominal' or 'own'"
+                ))
+            }
+        };
         let dir = PathBuf::from(DEFAULT_FMU_DIR);
         Ok(SampleSpec {
+            controllers,
             deviations,
             open_loop_s,
             closed_loop_s,
@@ -348,6 +380,10 @@ impl std::fmt::Display for SampleError {
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct Row {
     pub status: &'static str,
+    /// `nominal` or `own` (a design for this rig).
+    pub controllers: &'static str,
+    /// Wall time of the own design (s).
+    pub design_s: Option<f64>,
     /// Labels of the eigenvalues near the unstable modes (540 to 580 Hz, decaying slower
     /// than 20 1/s), by frequency: `m5a`, `m5b` (the m = 5 pair, lower frequency first),
     /// `m6`, `other` (see `rijke_model::plant::modes`).
@@ -419,15 +455,67 @@ pub fn run_sample(spec: &SampleSpec) -> Result<Row, SampleError> {
         }
     }
     let sc = spec.scenario();
+    // An own design travels in a copy of the controller FMU (kept until the run is done).
+    let (own, design_s) = match spec.controllers {
+        Controllers::Nominal => (None, None),
+        Controllers::Own => {
+            let t0 = std::time::Instant::now();
+            let d = design_with_options(&rig, &DesignOptions::default())
+                .map_err(|e| SampleError::Failed(format!("design for the sampled rig: {e}")))?;
+            let json = serde_json::to_vec(&d).map_err(|e| SampleError::Failed(e.to_string()))?;
+            let dir = tempfile::tempdir().map_err(|e| SampleError::Failed(e.to_string()))?;
+            let fmu = with_design(&spec.controller_fmu, &json, dir.path())
+                .map_err(SampleError::Failed)?;
+            (Some((dir, fmu)), Some(t0.elapsed().as_secs_f64()))
+        }
+    };
+    let controller = own.as_ref().map_or(&spec.controller_fmu, |(_, f)| f);
     let tr = through_master::run_with(
         &sc,
         &spec.tube_start_values(&rig),
         &spec.plant_fmu,
-        &spec.controller_fmu,
+        controller,
         None,
     )
     .map_err(SampleError::Failed)?;
-    Ok(row(spec, &modes, &tr))
+    let mut r = row(spec, &modes, &tr);
+    r.design_s = design_s;
+    Ok(r)
+}
+
+/// A copy of the controller FMU `fmu` in `dir` whose `resources/design.json` is `design`.
+pub fn with_design(
+    fmu: &std::path::Path,
+    design: &[u8],
+    dir: &std::path::Path,
+) -> Result<PathBuf, String> {
+    use std::io::Write;
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", fmu.display());
+    let src = std::fs::File::open(fmu).map_err(|e| err(&e))?;
+    let mut zin = zip::ZipArchive::new(src).map_err(|e| err(&e))?;
+    let name = fmu.file_name().ok_or_else(|| err(&"not a file"))?;
+    let out = dir.join(name);
+    let mut zout = zip::ZipWriter::new(std::fs::File::create(&out).map_err(|e| err(&e))?);
+    let resource = format!("resources/{}", rijke_fmu_models::controller::DESIGN_FILE);
+    let mut found = false;
+    for i in 0..zin.len() {
+        let f = zin.by_index_raw(i).map_err(|e| err(&e))?;
+        if f.name().map_err(|e| err(&e))? == resource {
+            found = true;
+            continue;
+        }
+        zout.raw_copy_file(f).map_err(|e| err(&e))?;
+    }
+    if !found {
+        return Err(err(&format!("no {resource}: not a ModalLQG FMU")));
+    }
+    let opts = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    zout.start_file(resource.as_str(), opts)
+        .map_err(|e| err(&e))?;
+    zout.write_all(design).map_err(|e| err(&e))?;
+    zout.finish().map_err(|e| err(&e))?;
+    Ok(out)
 }
 
 /// The row of a recorded run (eigenvalues given).
@@ -445,6 +533,8 @@ pub fn row(spec: &SampleSpec, modes: &[ModeNear], tr: &Trace) -> Row {
     let decay = |i: usize| mode_decay(tr, i, t, stop, (stop - w, stop)).decay_rate_per_s;
     Row {
         status: "ok",
+        controllers: spec.controllers.name(),
+        design_s: None,
         eig_labels: modes
             .iter()
             .map(|m| m.label.as_str())

@@ -457,6 +457,8 @@ fn step_fixed<O: Ops, const NI: usize, const NO: usize, const S: usize, const MA
         }
         q[2 * c] = nr;
         q[2 * c + 1] = ni;
+        // An index loop: the iterator form was left out of line in the large pass.
+        #[allow(clippy::needless_range_loop)]
         for r in 0..NO {
             let at = 2 + 2 * NI + 2 * r;
             acc[r] = o.add(acc[r], row(o, k[at], k[at + 1], nr, ni));

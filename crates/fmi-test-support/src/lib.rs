@@ -31,7 +31,7 @@ pub mod rng;
 
 pub use build::{build_other, file_uri, own_so, profile_dir, so_path};
 pub use log::{Entry, Recorder};
-pub use mem::{page_size, rss_pages, rss_pages_trimmed};
+pub use mem::{fix_mmap_threshold, page_size, rss_pages, rss_pages_trimmed};
 pub use rng::Rng;
 
 use rijke_fmi_export::Layout;

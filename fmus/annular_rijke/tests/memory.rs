@@ -12,6 +12,7 @@ fn grow_kib(before: usize) -> i64 {
 
 #[test]
 fn no_growth_of_resident_memory() {
+    rijke_fmi_test_support::fix_mmap_threshold();
     let api = api_of(&own_so(env!("CARGO_PKG_NAME"), "AnnularRijke"));
     let guid = rijke_fmi_export::fmi2::guid::<AnnularRijke>();
     let cycle = || {

@@ -1851,6 +1851,7 @@ pub fn cycles_and_rss(s: &Subject, n: usize, full: usize) -> Vec<String> {
     let res = s.res3();
     let input = s.input_vrs();
     let x = (s.input)(0);
+    crate::mem::fix_mmap_threshold();
     let cycle = || {
         let f = Fmu::new(a, &s.token, res.as_deref(), s.layout);
         assert_eq!(f.set_f64(&input, &x), OK);

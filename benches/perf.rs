@@ -368,8 +368,14 @@ fn main() {
     // output recorded to CSV) and with one recorded variable; medians of 5, interleaved.
     let out = std::env::temp_dir().join(format!("rijke-perf-{}", std::process::id()));
     std::fs::create_dir_all(&out).unwrap();
-    let cosim = |record: Option<&str>| {
-        let mut c = Command::new(env!("CARGO_BIN_EXE_rijke"));
+    let cosim_on = |record: Option<&str>, pin: bool| {
+        let mut c = if pin {
+            let mut c = Command::new("taskset");
+            c.args(["-c", "0", env!("CARGO_BIN_EXE_rijke")]);
+            c
+        } else {
+            Command::new(env!("CARGO_BIN_EXE_rijke"))
+        };
         c.arg("cosim").arg(&plant_fmu).arg(&ctrl_fmu);
         c.args(["--stop", "15", "--step", "1.220703125e-4", "--out"]);
         c.arg(out.join("cosim.csv"));
@@ -381,10 +387,23 @@ fn main() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         t.elapsed()
     };
+    let cosim = |record: Option<&str>| cosim_on(record, false);
     let (mut all, mut one) = (Vec::new(), Vec::new());
     for _ in 0..RUNS {
         all.push(cosim(None));
         one.push(cosim(Some("AnnularRijke.p_mic[3]")));
+    }
+    // The CSV is formatted on a second thread; pinned to one core it cannot overlap.
+    let pinned = Command::new("taskset")
+        .args(["-c", "0", "true"])
+        .status()
+        .is_ok_and(|s| s.success());
+    let (mut all1, mut one1) = (Vec::new(), Vec::new());
+    if pinned {
+        for _ in 0..RUNS {
+            all1.push(cosim_on(None, true));
+            one1.push(cosim_on(Some("AnnularRijke.p_mic[3]"), true));
+        }
     }
     let csv_mb = std::fs::metadata(out.join("cosim.csv")).map_or(0.0, |m| m.len() as f64 / 1e6);
     cosim(None);
@@ -406,6 +425,14 @@ fn main() {
         format!("{:.2}x", w_all / w_one),
         format!("median of {RUNS}"),
     );
+    if pinned {
+        let (a1, o1) = (median_us(all1, 1) / 1e6, median_us(one1, 1) / 1e6);
+        row(
+            "  one core (taskset -c 0): defaults / one variable",
+            format!("{a1:.2} / {o1:.2} s"),
+            format!("{:.1}x / {:.1}x rt; {:.2}x", 15.0 / a1, 15.0 / o1, a1 / o1),
+        );
+    }
 
     // Accuracy of the fast path: the same closed loop in process with the exact reference
     // propagation (0 to 5 s: growth into saturation, cos 6 control from 4 s).

@@ -225,7 +225,7 @@ pub fn run(args: &CosimArgs) -> Result<()> {
         }
     };
     let result = if args.out.as_os_str() == "-" {
-        sim.run_to_csv(std::io::stdout().lock(), Some(&mut progress))
+        sim.run_to_csv(std::io::stdout(), Some(&mut progress))
     } else {
         let file = std::fs::File::create(&args.out)
             .with_context(|| format!("cannot create --out {}", args.out.display()))?;

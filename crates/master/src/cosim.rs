@@ -749,20 +749,64 @@ impl Simulation {
     /// Run and write the results as CSV to `w`.
     pub fn run_to_csv(
         &mut self,
-        w: impl std::io::Write,
+        w: impl std::io::Write + Send,
         progress: Option<&mut dyn FnMut(Progress)>,
     ) -> Result<()> {
-        let mut csv = CsvWriter::new(w, &self.record_labels)
-            .map_err(|e| Error::io("cannot write the results", e))?;
-        self.run(
-            &mut |t, v| {
-                csv.write_row(t, v)
-                    .map_err(|e| Error::io("cannot write the results", e))
-            },
-            progress,
-        )?;
-        csv.finish()
-            .map_err(|e| Error::io("cannot write the results", e))
+        // The rows go to a writer thread in blocks: formatting every output of every step
+        // costs about as much as simulating it (30 numbers per 1/8192 s), and on a second
+        // core it overlaps with the simulation. The bytes are those of CsvWriter on one thread.
+        let labels = self.record_labels.clone();
+        let width = 1 + labels.len();
+        let block_len = (BLOCK_VALUES / width).max(1) * width;
+        let io_err = |e: std::io::Error| Error::io("cannot write the results", e);
+        std::thread::scope(|scope| {
+            let (full_tx, full_rx) = std::sync::mpsc::sync_channel::<Vec<f64>>(2);
+            let (empty_tx, empty_rx) = std::sync::mpsc::channel::<Vec<f64>>();
+            let writer = scope.spawn(move || -> std::io::Result<()> {
+                let mut csv = CsvWriter::new(w, &labels)?;
+                for mut block in full_rx {
+                    for row in block.chunks_exact(width) {
+                        csv.write_row(row[0], &row[1..])?;
+                    }
+                    block.clear();
+                    let _ = empty_tx.send(block);
+                }
+                csv.finish()
+            });
+            let mut block = Vec::with_capacity(block_len);
+            let stopped = || {
+                Error::io(
+                    "cannot write the results",
+                    std::io::Error::other("the writer stopped"),
+                )
+            };
+            let run = self.run(
+                &mut |t, v| {
+                    block.push(t);
+                    block.extend_from_slice(v);
+                    if block.len() >= block_len {
+                        let next = empty_rx
+                            .try_recv()
+                            .unwrap_or_else(|_| Vec::with_capacity(block_len));
+                        full_tx
+                            .send(std::mem::replace(&mut block, next))
+                            .map_err(|_| stopped())?;
+                    }
+                    Ok(())
+                },
+                progress,
+            );
+            if !block.is_empty() {
+                let _ = full_tx.send(block);
+            }
+            drop(full_tx);
+            let written = writer
+                .join()
+                .unwrap_or_else(|_| Err(std::io::Error::other("the writer thread panicked")));
+            // A write error is the cause when the run stopped because the writer did.
+            written.map_err(io_err)?;
+            run
+        })
     }
 
     /// Save the state of every instance at the current communication point (all FMUs must
@@ -799,6 +843,9 @@ impl Simulation {
         Ok(())
     }
 }
+
+/// Values per block handed to the CSV writer thread (512 KiB).
+const BLOCK_VALUES: usize = 1 << 16;
 
 /// Instance names must be non-empty, free of '.', and unique.
 fn check_instance_names(fmus: &[(String, Arc<Fmu>)]) -> Result<()> {

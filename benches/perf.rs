@@ -664,6 +664,26 @@ fn main() {
         }
         steps.push(t.elapsed());
     }
+    // The same rig in the library: its formulation's operation count and bytes against the
+    // symmetric plant's (what bounds the doStep ratio).
+    let mut general = RigParams::hot();
+    for (k, t) in general.tubes.iter_mut().enumerate() {
+        t.heat_gain *= 1.0 + 0.005 * ((k as f64 + 1.0) * 2.1).sin();
+        t.lt *= 1.0 + 0.003 * ((k as f64 + 1.0) * 1.3).cos();
+    }
+    let gp = Plant::new(PlantConfig {
+        rig: general,
+        ..PlantConfig::default()
+    })
+    .unwrap();
+    let (gf, gb) = (
+        gp.flops_per_step(false, true).unwrap_or(0),
+        gp.bytes_per_step().unwrap_or(0),
+    );
+    let (sf, sb) = (
+        lib.flops_per_step(false, true).unwrap_or(0),
+        lib.bytes_per_step().unwrap_or(0),
+    );
     let build_general = median_us(builds, 1) / 1e6;
     let us_general = median_us(steps, n);
     row(
@@ -675,6 +695,18 @@ fn main() {
         "  its FMU doStep (0-1 s) / symmetric FMU doStep",
         format!("{us_general:.2} us"),
         format!("{:.1}x symmetric", us_general / us_step),
+    );
+    row(
+        &format!(
+            "  its flops / bytes per step (linear, v != 0; units {:?})",
+            gp.component_sizes().iter().max()
+        ),
+        format!("{gf} / {:.1} kB", gb as f64 / 1e3),
+        format!(
+            "{:.1}x / {:.1}x symmetric",
+            gf as f64 / sf as f64,
+            gb as f64 / sb as f64
+        ),
     );
     let (_, _, build_r, us_ref) = time_asym(
         PlantConfig {

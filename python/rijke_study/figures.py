@@ -49,7 +49,7 @@ def draw(spec, df, out):
                 lambda r: r["cl_stable"].astype(bool))]
     series += [("open loop: %s" % t, (lambda t: lambda r: r["ol_type"] == t)(t)) for t in OL_TYPES]
 
-    fig, ax = plt.subplots(figsize=(8, 5))
+    fig, ax = plt.subplots(figsize=(10.5, 5) if len(spec.points) > 1 else (8, 5))
     if len(spec.points) > 1:
         for name, f in series:
             ps, lo, hi = [], [], []
@@ -64,7 +64,8 @@ def draw(spec, df, out):
         ax.set_xlabel("relative standard deviation sigma of %s" % q)
         if min(xs) > 0:
             ax.set_xscale("log")
-        ax.legend(fontsize=8)
+        # Outside the axes: inside, it covers points wherever it goes.
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
         ax.set_title("Probabilities against sigma (%d samples per point, 95 %% Wilson intervals)"
                      % spec.samples, fontsize=10)
     else:

@@ -1,4 +1,4 @@
-"""Per sigma point: how many samples, the fraction stable under the nominal controllers, the
+"""Per sigma point: how many samples, the fraction stable under the study's controllers, the
 fraction of each open-loop type, the dB reduction's median and spread."""
 
 import math
@@ -40,15 +40,17 @@ def summarise(spec, df):
 
 def format_summary(summary):
     lines = []
+    controllers = summary["spec"].get("controllers", "nominal")
     for p in summary["points"]:
         sig = ", ".join("%s %g" % kv for kv in p["sigma"].items())
         if not p["ok"]:
             lines.append("sigma %s: %d samples, none valid" % (sig, p["samples"]))
             continue
         ol = ", ".join("%s %.0f %%" % (t, 100 * f) for t, f in p["fraction_open_loop"].items() if f)
-        lines.append("sigma %s: %d samples (%d invalid rigs); stable under the nominal "
+        lines.append("sigma %s: %d samples (%d invalid rigs); stable under the %s "
                      "controllers %.0f %%; open loop: %s; reduction at mic 3: median %.1f dB "
                      "(10-90 %%: %.1f to %.1f)"
-                     % (sig, p["samples"], p["invalid_rig"], 100 * p["fraction_stable"], ol,
+                     % (sig, p["samples"], p["invalid_rig"], controllers,
+                        100 * p["fraction_stable"], ol,
                         p["reduction_db_median"], p["reduction_db_p10"], p["reduction_db_p90"]))
     return "\n".join(lines)

@@ -13,7 +13,7 @@ type Features = BTreeMap<String, BTreeSet<String>>;
 fn tree(args: &[&str]) -> Features {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let out = Command::new(cargo)
-        .args(["tree", "--offline", "--prefix", "none", "-f", "{p}|{f}"])
+        .args(["tree", "--prefix", "none", "-f", "{p}|{f}"])
         .args(args)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()

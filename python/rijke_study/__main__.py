@@ -31,7 +31,7 @@ def parser():
     p.add_argument("--noise-rms", type=float, default=1e-5, help="grid noise RMS (m/s)")
     p.add_argument("--controllers", default="nominal", metavar="nominal|own",
                    help="the closed loop's controllers: the nominal design (default) or one "
-                        "designed for each sampled rig (about 10 s more per sample)")
+                        "designed for each sampled rig (12-25 s more per sample)")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--workers", type=int, default=2,

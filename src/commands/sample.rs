@@ -27,7 +27,7 @@ Lt, xg, xm, Rt, T_us, T_ds, ct, heat_gain (the plant FMU's tube_<Q>[k]).
 Everything but open_loop_s and closed_loop_s is optional (defaults as shown).
 All three controllers switch on at open_loop_s: the nominal design that
 controller_fmu carries, or with \"controllers\": \"own\" a design for the sampled
-rig (the paper's weights, as `rijke design --params`; about 10 s more).
+rig (the paper's weights, as `rijke design --params`; 12-25 s more).
 Exit status: 0 with the row, 3 when the rig is not physical (a row with status
 'invalid_rig' and the reason), 1 on any other error (bad spec, missing FMU).")]
 pub struct SampleArgs {

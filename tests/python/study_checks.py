@@ -233,7 +233,8 @@ def resume(rijke, fmu_dir, work):
     parts = out / "parts"
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline:
-        if parts.exists() and len(os.listdir(parts)) >= k:
+        # Finished parts only: a part being written is a hidden temporary file.
+        if parts.exists() and len([p for p in os.listdir(parts) if p.endswith(".json")]) >= k:
             break
         if proc.poll() is not None:
             fail("the study ended before it could be interrupted", stderr=proc.stderr.read())

@@ -150,8 +150,8 @@ fn main() {
     // 1. FMU instantiate + initialize, and the plant's doStep.
     let open = |p: &Path| Fmu::open(p).unwrap();
     let (pf, cf) = (open(&plant_fmu), open(&ctrl_fmu));
-    let init = |f: &std::sync::Arc<Fmu>| {
-        let t = Instant::now();
+    // A silent instance in initialization mode.
+    let entered = |f: &std::sync::Arc<Fmu>| {
         let mut i = f
             .instantiate(
                 "bench",
@@ -163,6 +163,11 @@ fn main() {
             .unwrap();
         i.setup_experiment(None, 0.0, None).unwrap();
         i.enter_initialization_mode().unwrap();
+        i
+    };
+    let init = |f: &std::sync::Arc<Fmu>| {
+        let t = Instant::now();
+        let mut i = entered(f);
         i.exit_initialization_mode().unwrap();
         (i, t.elapsed().as_secs_f64())
     };
@@ -635,17 +640,7 @@ fn main() {
     let mut builds = Vec::new();
     let mut steps = Vec::new();
     for _ in 0..RUNS {
-        let mut i = pf
-            .instantiate(
-                "bench-asym",
-                InstanceOptions {
-                    logging_on: false,
-                    sink: None,
-                },
-            )
-            .unwrap();
-        i.setup_experiment(None, 0.0, None).unwrap();
-        i.enter_initialization_mode().unwrap();
+        let mut i = entered(&pf);
         for (k, t) in nominal_tubes.iter().enumerate() {
             let x = ((k as f64 + 1.0) * 2.1).sin();
             let y = ((k as f64 + 1.0) * 1.3).cos();

@@ -218,28 +218,9 @@ pub fn design_with_options(p: &RigParams, o: &DesignOptions) -> Result<Design, S
                 x
             }
         };
-        modes.push(ModeDesign {
-            pattern: az,
-            label: az.label(),
-            e_mic: mic_basis(az).iter().copied().collect(),
-            e_act: act_basis(az).iter().copied().collect(),
-            orders,
-            continuous: cont,
-            controller: ctrl,
-        });
+        modes.push(ModeDesign::new(az, orders, cont, ctrl));
     }
-    Ok(Design {
-        sample_rate_hz: o.sample_rate_hz,
-        weights: o.weights,
-        actuation_scale: ACTUATION_SCALE,
-        measurement_scale: super::modal::measurement_scale(p),
-        method,
-        params: p.clone(),
-        plant_hash: plant_hash(p)?,
-        sin_cos_mismatch,
-        truncation_error: 0.0,
-        modes,
-    })
+    Design::assemble(p, o, modes, sin_cos_mismatch, 0.0)
 }
 
 /// Largest `|G1 - G2| / max |G1|` over 100..1000 Hz, `G1` through its Hessenberg form (the
@@ -260,16 +241,17 @@ fn response_mismatch_large(g1: &StateSpace, g2: &StateSpace) -> f64 {
 /// The projection path (see [`design_with_options`]): any rig, the only one for an asymmetric rig.
 pub fn design_by_projection(p: &RigParams, o: &DesignOptions) -> Result<Design, String> {
     use super::modal::remove_structural_zeros;
-    use super::projection::{projection, truncated_models};
+    use super::projection::{projections, truncate};
     let h = 1.0 / o.sample_rate_hz;
     let g = DESIGN_SPEAKER_GAIN;
     let mut modes = Vec::new();
     let mut truncation_error: f64 = 0.0;
     let mut m5 = Vec::new();
-    for az in CONTROLLED {
-        let full = projection(p, az, g)?;
-        let t = truncated_models(p, az, g)?;
-        truncation_error = truncation_error.max(response_mismatch_large(&full, &t.passive));
+    let all = projections(p, g)?;
+    for (az, full) in &all {
+        let az = *az;
+        let t = truncate(&all, az)?;
+        truncation_error = truncation_error.max(response_mismatch_large(full, &t.passive));
         let (model, kept, dropped) = (t.model, t.kept, t.dropped);
         let min = remove_structural_zeros(&model)?;
         let cont =
@@ -278,34 +260,60 @@ pub fn design_by_projection(p: &RigParams, o: &DesignOptions) -> Result<Design, 
         if az.m == 5 {
             m5.push(model.clone());
         }
-        modes.push(ModeDesign {
+        let orders = Orders {
+            projection: full.order(),
+            symmetry_block: model.order(),
+            minimal: min.sys.order(),
+            staircase_minreal: 0,
+            reduced: cont.reduced.order(),
+            n_unstable: cont.n_unstable,
+            truncation: Some((kept, dropped)),
+        };
+        modes.push(ModeDesign::new(az, orders, cont, ctrl));
+    }
+    let sin_cos_mismatch = response_mismatch(&m5[0], &m5[1]);
+    Design::assemble(p, o, modes, sin_cos_mismatch, truncation_error)
+}
+
+impl ModeDesign {
+    fn new(
+        az: Azimuthal,
+        orders: Orders,
+        continuous: ContinuousDesign,
+        controller: EstimatorForm,
+    ) -> ModeDesign {
+        ModeDesign {
             pattern: az,
             label: az.label(),
             e_mic: mic_basis(az).iter().copied().collect(),
             e_act: act_basis(az).iter().copied().collect(),
-            orders: Orders {
-                projection: full.order(),
-                symmetry_block: model.order(),
-                minimal: min.sys.order(),
-                staircase_minreal: 0,
-                reduced: cont.reduced.order(),
-                n_unstable: cont.n_unstable,
-                truncation: Some((kept, dropped)),
-            },
-            continuous: cont,
-            controller: ctrl,
-        });
+            orders,
+            continuous,
+            controller,
+        }
     }
-    Ok(Design {
-        sample_rate_hz: o.sample_rate_hz,
-        weights: o.weights,
-        actuation_scale: ACTUATION_SCALE,
-        measurement_scale: super::modal::measurement_scale(p),
-        method: o.method,
-        params: p.clone(),
-        plant_hash: plant_hash(p)?,
-        sin_cos_mismatch: response_mismatch(&m5[0], &m5[1]),
-        truncation_error,
-        modes,
-    })
+}
+
+impl Design {
+    /// The design of rig `p` with options `o` from its three mode designs.
+    fn assemble(
+        p: &RigParams,
+        o: &DesignOptions,
+        modes: Vec<ModeDesign>,
+        sin_cos_mismatch: f64,
+        truncation_error: f64,
+    ) -> Result<Design, String> {
+        Ok(Design {
+            sample_rate_hz: o.sample_rate_hz,
+            weights: o.weights,
+            actuation_scale: ACTUATION_SCALE,
+            measurement_scale: super::modal::measurement_scale(p),
+            method: o.method,
+            params: p.clone(),
+            plant_hash: plant_hash(p)?,
+            sin_cos_mismatch,
+            truncation_error,
+            modes,
+        })
+    }
 }

@@ -44,6 +44,45 @@ pub fn projection(
     speaker_gain: f64,
 ) -> Result<StateSpace, String> {
     let net = network::build(p, speaker_gain)?;
+    let t = crate::plant::exact::symmetry_basis(&net);
+    let a = clean(t.transpose() * &net.ss.a * &t);
+    project(p, &net, &t, &a, pattern)
+}
+
+/// [`projection`] of every controlled pattern, from one network and one transform of `A`.
+pub fn projections(
+    p: &RigParams,
+    speaker_gain: f64,
+) -> Result<Vec<(Azimuthal, StateSpace)>, String> {
+    let net = network::build(p, speaker_gain)?;
+    let t = crate::plant::exact::symmetry_basis(&net);
+    let a = clean(t.transpose() * &net.ss.a * &t);
+    CONTROLLED
+        .iter()
+        .map(|&az| Ok((az, project(p, &net, &t, &a, az)?)))
+        .collect()
+}
+
+/// Entries below [`ROUND_OFF`] of the largest set to the zeros they stand for.
+fn clean(mut m: DMatrix<f64>) -> DMatrix<f64> {
+    let top = m.amax();
+    m.iter_mut().for_each(|x| {
+        if x.abs() <= ROUND_OFF * top {
+            *x = 0.0
+        }
+    });
+    m
+}
+
+/// The projection for `pattern` given the network, its symmetry basis `t` and `A` in that
+/// basis (`a`, cleaned).
+fn project(
+    p: &RigParams,
+    net: &network::Network,
+    t: &DMatrix<f64>,
+    a: &DMatrix<f64>,
+    pattern: Azimuthal,
+) -> Result<StateSpace, String> {
     let ss = &net.ss;
     let (ea, em) = (act_basis(pattern), mic_basis(pattern));
     let n = ss.order();
@@ -69,21 +108,11 @@ pub fn projection(
             d += ss.d[(o, i)] * em[k] * ea[j] / scale;
         }
     }
-    let t = crate::plant::exact::symmetry_basis(&net);
-    let clean = |mut m: DMatrix<f64>| {
-        let top = m.amax();
-        m.iter_mut().for_each(|x| {
-            if x.abs() <= ROUND_OFF * top {
-                *x = 0.0
-            }
-        });
-        m
-    };
     let l = pattern.label();
     Ok(StateSpace::new(
-        clean(t.transpose() * &ss.a * &t),
+        a.clone(),
         clean(t.transpose() * b),
-        clean(c * &t),
+        clean(c * t),
         DMatrix::from_element(1, 1, d),
         vec![network::v_act(&l)],
         vec![network::p_mic(&l)],
@@ -127,7 +156,8 @@ pub fn truncated_model(
     pattern: Azimuthal,
     speaker_gain: f64,
 ) -> Result<(StateSpace, usize, usize), String> {
-    truncated_models(p, pattern, speaker_gain).map(|t| (t.model, t.kept, t.dropped))
+    let t = truncate(&projections(p, speaker_gain)?, pattern)?;
+    Ok((t.model, t.kept, t.dropped))
 }
 
 /// A truncation and what it is measured against.
@@ -142,32 +172,18 @@ pub struct Truncated {
     pub dropped: usize,
 }
 
-/// [`truncated_model`] with its passive reference.
-pub fn truncated_models(
-    p: &RigParams,
-    pattern: Azimuthal,
-    speaker_gain: f64,
-) -> Result<Truncated, String> {
-    let full = projection(p, pattern, speaker_gain)?;
-    // The microphone rows of all controlled patterns: an unstable mode belongs to the
-    // pattern that sees it most.
-    let others: Vec<(Azimuthal, DMatrix<f64>)> = CONTROLLED
+/// [`truncated_model`] with its passive reference, from the projections of every
+/// controlled pattern ([`projections`]).
+pub fn truncate(all: &[(Azimuthal, StateSpace)], pattern: Azimuthal) -> Result<Truncated, String> {
+    let full = &all
         .iter()
-        .map(|&az| {
-            Ok((
-                az,
-                if az == pattern {
-                    full.c.clone()
-                } else {
-                    projection(p, az, speaker_gain)?.c
-                },
-            ))
-        })
-        .collect::<Result<_, String>>()?;
+        .find(|(az, _)| *az == pattern)
+        .ok_or("truncate: pattern not among the projections")?
+        .1;
     if full.d[(0, 0)] != 0.0 {
         return Err("projection: direct feedthrough from the speakers to the microphones".into());
     }
-    let core = structural_core(&full);
+    let core = structural_core(full);
     let a = full.a.select_rows(&core).select_columns(&core);
     let b = full.b.select_rows(&core);
     let c = full.c.select_columns(&core);
@@ -220,9 +236,9 @@ pub fn truncated_models(
     // pattern's controller (an asymmetry mixes the unstable modes into every pattern): kept
     // here it would be a second, nearly unobservable copy of the same dynamics, on which
     // the LQG gains blow up.
-    let rows: Vec<(Azimuthal, DMatrix<f64>)> = others
+    let rows: Vec<(Azimuthal, DMatrix<f64>)> = all
         .iter()
-        .map(|(az, c)| (*az, c.select_columns(&core).select_columns(&r) * &u))
+        .map(|(az, m)| (*az, m.c.select_columns(&core).select_columns(&r) * &u))
         .collect();
     let modes: Vec<(Vec<usize>, f64, bool, bool)> = modes
         .into_iter()

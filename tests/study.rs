@@ -216,6 +216,44 @@ fn sample_starts_are_the_scenario_and_the_rig_of_the_spec() {
     assert!(!text.contains("tube_ct"), "{text}");
 }
 
+/// The eigenvalue columns of a sample come from the plant FMU's `eig_*` calculated
+/// parameters: those of the library's `unstable_modes` of the same rig (an asymmetric one, so
+/// the pair splits).
+#[test]
+fn sample_eigenvalues_are_the_rigs() {
+    let out = sample(
+        &spec(serde_json::json!({
+            "deviations": {"heat_gain": at(3, 0.02), "Lt": at(7, -0.004)},
+        })),
+        &[],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r = row(&out);
+    let mut rig = rijke_model::rig::RigParams::hot();
+    rig.tubes[2].heat_gain *= 1.02;
+    rig.tubes[6].lt *= 1.0 - 0.004;
+    let modes = rijke_model::plant::modes::unstable_modes(&rig).unwrap();
+    let labels: Vec<&str> = modes.iter().map(|m| m.label.as_str()).collect();
+    assert_eq!(r["eig_labels"], labels.join(","), "{r}");
+    for m in modes.iter().filter(|m| m.label != "other") {
+        assert_eq!(
+            r[format!("{}_freq_hz", m.label)].as_f64(),
+            Some(m.freq_hz),
+            "{r}"
+        );
+        assert_eq!(
+            r[format!("{}_growth_rate_per_s", m.label)].as_f64(),
+            Some(m.growth_rate),
+            "{r}"
+        );
+    }
+    assert!(r["m5_split_hz"].as_f64().unwrap() > 1e-3, "{r}");
+}
+
 /// The nominal rig from the paper's start (50/50/100 Pa) reaches the cos 6 cycle, which
 /// holds the m = 5 pair down; from 50/50/1 Pa the spinning m = 5 cycle (README: Figs. 13
 /// and 14); the nominal controllers stabilise both.

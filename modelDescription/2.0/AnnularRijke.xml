@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AnnularRijke" guid="{9cd20d82-c1a2-0bb5-7ae4-53d33fb780dd}" description="Annular Rijke tube (Gelbert et al. 2012): 976-state acoustic network of 12 heated tubes and an annulus, with heat-release saturation and noise" author="rijke project" version="0.1.0" license="MIT" generationTool="rijke-fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AnnularRijke" guid="{6ec8605e-a5d5-7cee-0a9e-5b2cfa1c607e}" description="Annular Rijke tube (Gelbert et al. 2012): 976-state acoustic network of 12 heated tubes and an annulus, with heat-release saturation and noise" author="rijke project" version="0.1.0" license="MIT" generationTool="rijke-fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AnnularRijke" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -22,6 +22,12 @@
     </Unit>
     <Unit name="1">
       <BaseUnit/>
+    </Unit>
+    <Unit name="Hz">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
     </Unit>
     <Unit name="m/(s.V)">
       <BaseUnit kg="-1" m="-1" s="2" A="1"/>
@@ -455,6 +461,132 @@
     <ScalarVariable name="tube_heat_gain[12]" valueReference="138" description="Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="10.0" start="0.5"/>
     </ScalarVariable>
+    <ScalarVariable name="eig_count" valueReference="139" description="Eigenvalues of the rig near the unstable modes: 540-580 Hz, decaying slower than 20 1/s, by frequency (from the plant's decomposition at ExitInitializationMode; 0 before)" causality="calculatedParameter" variability="fixed">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_labels" valueReference="140" description="Their labels, comma-separated: m5a, m5b (the m=5 pair, lower frequency first), m6, other (controlled patterns under half of the eigenvector's microphone pressure)" causality="calculatedParameter" variability="fixed">
+      <String/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_freq[1]" valueReference="141" description="Frequency of eigenvalue k (0 beyond eig_count)" causality="calculatedParameter" variability="fixed">
+      <Real unit="Hz"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_freq[2]" valueReference="142" description="Frequency of eigenvalue k (0 beyond eig_count)" causality="calculatedParameter" variability="fixed">
+      <Real unit="Hz"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_freq[3]" valueReference="143" description="Frequency of eigenvalue k (0 beyond eig_count)" causality="calculatedParameter" variability="fixed">
+      <Real unit="Hz"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_freq[4]" valueReference="144" description="Frequency of eigenvalue k (0 beyond eig_count)" causality="calculatedParameter" variability="fixed">
+      <Real unit="Hz"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_freq[5]" valueReference="145" description="Frequency of eigenvalue k (0 beyond eig_count)" causality="calculatedParameter" variability="fixed">
+      <Real unit="Hz"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_freq[6]" valueReference="146" description="Frequency of eigenvalue k (0 beyond eig_count)" causality="calculatedParameter" variability="fixed">
+      <Real unit="Hz"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_freq[7]" valueReference="147" description="Frequency of eigenvalue k (0 beyond eig_count)" causality="calculatedParameter" variability="fixed">
+      <Real unit="Hz"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_freq[8]" valueReference="148" description="Frequency of eigenvalue k (0 beyond eig_count)" causality="calculatedParameter" variability="fixed">
+      <Real unit="Hz"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_growth_rate[1]" valueReference="149" description="Real part of eigenvalue k: positive grows (0 beyond eig_count)" causality="calculatedParameter" variability="fixed">
+      <Real unit="1/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_growth_rate[2]" valueReference="150" description="Real part of eigenvalue k: positive grows (0 beyond eig_count)" causality="calculatedParameter" variability="fixed">
+      <Real unit="1/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_growth_rate[3]" valueReference="151" description="Real part of eigenvalue k: positive grows (0 beyond eig_count)" causality="calculatedParameter" variability="fixed">
+      <Real unit="1/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_growth_rate[4]" valueReference="152" description="Real part of eigenvalue k: positive grows (0 beyond eig_count)" causality="calculatedParameter" variability="fixed">
+      <Real unit="1/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_growth_rate[5]" valueReference="153" description="Real part of eigenvalue k: positive grows (0 beyond eig_count)" causality="calculatedParameter" variability="fixed">
+      <Real unit="1/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_growth_rate[6]" valueReference="154" description="Real part of eigenvalue k: positive grows (0 beyond eig_count)" causality="calculatedParameter" variability="fixed">
+      <Real unit="1/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_growth_rate[7]" valueReference="155" description="Real part of eigenvalue k: positive grows (0 beyond eig_count)" causality="calculatedParameter" variability="fixed">
+      <Real unit="1/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_growth_rate[8]" valueReference="156" description="Real part of eigenvalue k: positive grows (0 beyond eig_count)" causality="calculatedParameter" variability="fixed">
+      <Real unit="1/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m5c[1]" valueReference="157" description="Fraction of eigenvector k's |p_mic|^2 in the cos m=5 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m5c[2]" valueReference="158" description="Fraction of eigenvector k's |p_mic|^2 in the cos m=5 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m5c[3]" valueReference="159" description="Fraction of eigenvector k's |p_mic|^2 in the cos m=5 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m5c[4]" valueReference="160" description="Fraction of eigenvector k's |p_mic|^2 in the cos m=5 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m5c[5]" valueReference="161" description="Fraction of eigenvector k's |p_mic|^2 in the cos m=5 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m5c[6]" valueReference="162" description="Fraction of eigenvector k's |p_mic|^2 in the cos m=5 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m5c[7]" valueReference="163" description="Fraction of eigenvector k's |p_mic|^2 in the cos m=5 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m5c[8]" valueReference="164" description="Fraction of eigenvector k's |p_mic|^2 in the cos m=5 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m5s[1]" valueReference="165" description="Fraction of eigenvector k's |p_mic|^2 in the sin m=5 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m5s[2]" valueReference="166" description="Fraction of eigenvector k's |p_mic|^2 in the sin m=5 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m5s[3]" valueReference="167" description="Fraction of eigenvector k's |p_mic|^2 in the sin m=5 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m5s[4]" valueReference="168" description="Fraction of eigenvector k's |p_mic|^2 in the sin m=5 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m5s[5]" valueReference="169" description="Fraction of eigenvector k's |p_mic|^2 in the sin m=5 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m5s[6]" valueReference="170" description="Fraction of eigenvector k's |p_mic|^2 in the sin m=5 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m5s[7]" valueReference="171" description="Fraction of eigenvector k's |p_mic|^2 in the sin m=5 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m5s[8]" valueReference="172" description="Fraction of eigenvector k's |p_mic|^2 in the sin m=5 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m6c[1]" valueReference="173" description="Fraction of eigenvector k's |p_mic|^2 in the cos m=6 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m6c[2]" valueReference="174" description="Fraction of eigenvector k's |p_mic|^2 in the cos m=6 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m6c[3]" valueReference="175" description="Fraction of eigenvector k's |p_mic|^2 in the cos m=6 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m6c[4]" valueReference="176" description="Fraction of eigenvector k's |p_mic|^2 in the cos m=6 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m6c[5]" valueReference="177" description="Fraction of eigenvector k's |p_mic|^2 in the cos m=6 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m6c[6]" valueReference="178" description="Fraction of eigenvector k's |p_mic|^2 in the cos m=6 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m6c[7]" valueReference="179" description="Fraction of eigenvector k's |p_mic|^2 in the cos m=6 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="eig_fraction_m6c[8]" valueReference="180" description="Fraction of eigenvector k's |p_mic|^2 in the cos m=6 pattern" causality="calculatedParameter" variability="fixed">
+      <Real unit="1"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -490,6 +622,48 @@
       <Unknown index="19"/>
       <Unknown index="20"/>
       <Unknown index="21"/>
+      <Unknown index="140"/>
+      <Unknown index="141"/>
+      <Unknown index="142"/>
+      <Unknown index="143"/>
+      <Unknown index="144"/>
+      <Unknown index="145"/>
+      <Unknown index="146"/>
+      <Unknown index="147"/>
+      <Unknown index="148"/>
+      <Unknown index="149"/>
+      <Unknown index="150"/>
+      <Unknown index="151"/>
+      <Unknown index="152"/>
+      <Unknown index="153"/>
+      <Unknown index="154"/>
+      <Unknown index="155"/>
+      <Unknown index="156"/>
+      <Unknown index="157"/>
+      <Unknown index="158"/>
+      <Unknown index="159"/>
+      <Unknown index="160"/>
+      <Unknown index="161"/>
+      <Unknown index="162"/>
+      <Unknown index="163"/>
+      <Unknown index="164"/>
+      <Unknown index="165"/>
+      <Unknown index="166"/>
+      <Unknown index="167"/>
+      <Unknown index="168"/>
+      <Unknown index="169"/>
+      <Unknown index="170"/>
+      <Unknown index="171"/>
+      <Unknown index="172"/>
+      <Unknown index="173"/>
+      <Unknown index="174"/>
+      <Unknown index="175"/>
+      <Unknown index="176"/>
+      <Unknown index="177"/>
+      <Unknown index="178"/>
+      <Unknown index="179"/>
+      <Unknown index="180"/>
+      <Unknown index="181"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="AnnularRijke" instantiationToken="{a3da04f9-57a0-c405-3da3-abc751c7d5ef}" description="Annular Rijke tube (Gelbert et al. 2012): 976-state acoustic network of 12 heated tubes and an annulus, with heat-release saturation and noise" author="rijke project" version="0.1.0" license="MIT" generationTool="rijke-fmi-export 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="AnnularRijke" instantiationToken="{b0747352-fae5-01db-df94-4e55aa9a83e5}" description="Annular Rijke tube (Gelbert et al. 2012): 976-state acoustic network of 12 heated tubes and an annulus, with heat-release saturation and noise" author="rijke project" version="0.1.0" license="MIT" generationTool="rijke-fmi-export 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="AnnularRijke" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" canHandleVariableCommunicationStepSize="true"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -22,6 +22,12 @@
     </Unit>
     <Unit name="1">
       <BaseUnit/>
+    </Unit>
+    <Unit name="Hz">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
     </Unit>
     <Unit name="m/(s.V)">
       <BaseUnit kg="-1" m="-1" s="2" A="1"/>
@@ -94,6 +100,23 @@
     <Float64 name="tube_heat_gain" valueReference="35" description="Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" causality="parameter" variability="fixed" unit="1" min="0.0" max="10.0" start="0.5 0.5 0.5 0.5 0.5 0.5 0.5 0.5 0.5 0.5 0.5 0.5">
       <Dimension start="12"/>
     </Float64>
+    <Int32 name="eig_count" valueReference="36" description="Eigenvalues of the rig near the unstable modes: 540-580 Hz, decaying slower than 20 1/s, by frequency (from the plant's decomposition at ExitInitializationMode; 0 before)" causality="calculatedParameter" variability="fixed"/>
+    <String name="eig_labels" valueReference="37" description="Their labels, comma-separated: m5a, m5b (the m=5 pair, lower frequency first), m6, other (controlled patterns under half of the eigenvector's microphone pressure)" causality="calculatedParameter" variability="fixed"/>
+    <Float64 name="eig_freq" valueReference="38" description="Frequency of eigenvalue k (0 beyond eig_count)" causality="calculatedParameter" variability="fixed" unit="Hz">
+      <Dimension start="8"/>
+    </Float64>
+    <Float64 name="eig_growth_rate" valueReference="39" description="Real part of eigenvalue k: positive grows (0 beyond eig_count)" causality="calculatedParameter" variability="fixed" unit="1/s">
+      <Dimension start="8"/>
+    </Float64>
+    <Float64 name="eig_fraction_m5c" valueReference="40" description="Fraction of eigenvector k's |p_mic|^2 in the cos m=5 pattern" causality="calculatedParameter" variability="fixed" unit="1">
+      <Dimension start="8"/>
+    </Float64>
+    <Float64 name="eig_fraction_m5s" valueReference="41" description="Fraction of eigenvector k's |p_mic|^2 in the sin m=5 pattern" causality="calculatedParameter" variability="fixed" unit="1">
+      <Dimension start="8"/>
+    </Float64>
+    <Float64 name="eig_fraction_m6c" valueReference="42" description="Fraction of eigenvector k's |p_mic|^2 in the cos m=6 pattern" causality="calculatedParameter" variability="fixed" unit="1">
+      <Dimension start="8"/>
+    </Float64>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="2" dependencies=""/>
@@ -104,5 +127,12 @@
     <InitialUnknown valueReference="3"/>
     <InitialUnknown valueReference="4"/>
     <InitialUnknown valueReference="5"/>
+    <InitialUnknown valueReference="36"/>
+    <InitialUnknown valueReference="37"/>
+    <InitialUnknown valueReference="38"/>
+    <InitialUnknown valueReference="39"/>
+    <InitialUnknown valueReference="40"/>
+    <InitialUnknown valueReference="41"/>
+    <InitialUnknown valueReference="42"/>
   </ModelStructure>
 </fmiModelDescription>

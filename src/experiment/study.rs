@@ -34,7 +34,7 @@ use super::scenario::Scenario;
 use super::through_master::{self, start, PLANT};
 use rijke_master::StartValue;
 use rijke_model::control::{design_with_options, DesignOptions};
-use rijke_model::plant::modes::{m5_split_hz, unstable_modes, ModeNear};
+use rijke_model::plant::modes::{m5_split_hz, ModeNear};
 use rijke_model::plant::PlantConfig;
 use rijke_model::rig::params::{Tube, N_TUBES};
 use rijke_model::rig::RigParams;
@@ -445,7 +445,6 @@ pub struct InvalidRow<'a> {
 /// Runs one sample: eigenvalues, the run through our master, the classification.
 pub fn run_sample(spec: &SampleSpec) -> Result<Row, SampleError> {
     let rig = spec.rig().map_err(SampleError::InvalidRig)?;
-    let modes = unstable_modes(&rig).map_err(SampleError::Failed)?;
     for f in [&spec.plant_fmu, &spec.controller_fmu] {
         if !f.is_file() {
             return Err(SampleError::Failed(format!(
@@ -470,7 +469,8 @@ pub fn run_sample(spec: &SampleSpec) -> Result<Row, SampleError> {
         }
     };
     let controller = own.as_ref().map_or(&spec.controller_fmu, |(_, f)| f);
-    let tr = through_master::run_with(
+    // The eigenvalues come from the plant FMU, which decomposes the rig at initialization.
+    let (tr, modes) = through_master::run_with(
         &sc,
         &spec.tube_start_values(&rig),
         &spec.plant_fmu,

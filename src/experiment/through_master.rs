@@ -2,7 +2,9 @@
 
 use super::analysis::Trace;
 use super::scenario::{Scenario, STEP};
-use rijke_master::{CosimConfig, Progress, Simulation, StartValue};
+use rijke_fmu_models::plant::EIG_SLOTS;
+use rijke_master::{CosimConfig, Progress, Simulation, StartValue, Value};
+use rijke_model::plant::modes::ModeNear;
 use std::path::Path;
 
 /// Instance names of the plant and controller FMUs (their model identifiers).
@@ -45,18 +47,19 @@ pub fn run(
     controller_fmu: &Path,
     progress: Option<&mut dyn FnMut(Progress)>,
 ) -> Result<Trace, String> {
-    run_with(sc, &[], plant_fmu, controller_fmu, progress)
+    run_with(sc, &[], plant_fmu, controller_fmu, progress).map(|(tr, _)| tr)
 }
 
 /// [`run`] with further start values applied after the scenario's (per-tube parameters of a
-/// study's rig, for instance).
+/// study's rig, for instance); also returns the plant's eigenvalues near the unstable modes,
+/// read from its calculated parameters after initialization.
 pub fn run_with(
     sc: &Scenario,
     extra: &[StartValue],
     plant_fmu: &Path,
     controller_fmu: &Path,
     progress: Option<&mut dyn FnMut(Progress)>,
-) -> Result<Trace, String> {
+) -> Result<(Trace, Vec<ModeNear>), String> {
     let mut cfg = CosimConfig::new(sc.stop, STEP);
     cfg.start_time = sc.start;
     cfg.start_values = start_values(sc);
@@ -69,6 +72,8 @@ pub fn run_with(
     );
     let mut sim =
         Simulation::from_files(&[plant_fmu, controller_fmu], cfg).map_err(|e| e.to_string())?;
+    sim.initialize().map_err(|e| e.to_string())?;
+    let modes = plant_modes(&mut sim)?;
     let mut tr = Trace::default();
     let mut on_row = |t: f64, row: &[f64]| {
         if t >= -1e-12 && t < sc.stop - 0.5 * STEP {
@@ -77,5 +82,47 @@ pub fn run_with(
         Ok(())
     };
     sim.run(&mut on_row, progress).map_err(|e| e.to_string())?;
-    Ok(tr)
+    Ok((tr, modes))
+}
+
+/// The plant's eigenvalues near the unstable modes from its `eig_*` calculated parameters
+/// (after initialization).
+pub fn plant_modes(sim: &mut Simulation) -> Result<Vec<ModeNear>, String> {
+    let plant = sim
+        .instance_mut(PLANT)
+        .ok_or_else(|| format!("no instance {PLANT}"))?;
+    let mut get = |name: String| plant.get(&name).map_err(|e| e.to_string());
+    let count = match get("eig_count".into())? {
+        Value::Integer(n) => n.max(0) as usize,
+        v => return Err(format!("{PLANT}.eig_count is {v:?}, not an Integer")),
+    };
+    let labels = match get("eig_labels".into())? {
+        Value::String(s) => s,
+        v => return Err(format!("{PLANT}.eig_labels is {v:?}, not a String")),
+    };
+    let labels: Vec<&str> = labels.split(',').filter(|l| !l.is_empty()).collect();
+    if labels.len() != count {
+        return Err(format!(
+            "{PLANT}: eig_count = {count} but eig_labels has {} labels",
+            labels.len()
+        ));
+    }
+    let mut modes = Vec::new();
+    for (k, label) in labels.into_iter().enumerate().take(EIG_SLOTS) {
+        let mut real = |var: &str| match get(format!("{var}[{}]", k + 1))? {
+            Value::Real(x) => Ok(x),
+            v => Err(format!("{PLANT}.{var}[{}] is {v:?}, not a Real", k + 1)),
+        };
+        modes.push(ModeNear {
+            label: label.to_string(),
+            freq_hz: real("eig_freq")?,
+            growth_rate: real("eig_growth_rate")?,
+            fraction: [
+                real("eig_fraction_m5c")?,
+                real("eig_fraction_m5s")?,
+                real("eig_fraction_m6c")?,
+            ],
+        });
+    }
+    Ok(modes)
 }

@@ -4,6 +4,7 @@
 use rijke_fmi_export::{
     units, CoSimModel, Context, DefaultExperiment, ModelInfo, StepResult, UnitDef,
 };
+use rijke_model::plant::modes::ModeNear;
 use rijke_model::plant::{Plant, PlantConfig, PlantState};
 use rijke_model::rig::params::{Annulus, Speakers, Tube, N_TUBES};
 use rijke_model::rig::RigParams;
@@ -94,8 +95,27 @@ rijke_fmi_export::variables! {
             description: "Heat-release time constant of grid k: ct tube_ct[k] / start(tube_ct)" },
         tube_heat_gain: [Real; 12] { causality: parameter, unit: "1", start: tube().heat_gain, min: 0.0, max: 10.0,
             description: "Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" },
+        eig_count: Integer { causality: calculated_parameter,
+            description: "Eigenvalues of the rig near the unstable modes: 540-580 Hz, decaying slower than 20 1/s, by frequency (from the plant's decomposition at ExitInitializationMode; 0 before)" },
+        eig_labels: String { causality: calculated_parameter,
+            description: "Their labels, comma-separated: m5a, m5b (the m=5 pair, lower frequency first), m6, other (controlled patterns under half of the eigenvector's microphone pressure)" },
+        eig_freq: [Real; 8] { causality: calculated_parameter, unit: "Hz",
+            description: "Frequency of eigenvalue k (0 beyond eig_count)" },
+        eig_growth_rate: [Real; 8] { causality: calculated_parameter, unit: "1/s",
+            description: "Real part of eigenvalue k: positive grows (0 beyond eig_count)" },
+        eig_fraction_m5c: [Real; 8] { causality: calculated_parameter, unit: "1",
+            description: "Fraction of eigenvector k's |p_mic|^2 in the cos m=5 pattern" },
+        eig_fraction_m5s: [Real; 8] { causality: calculated_parameter, unit: "1",
+            description: "Fraction of eigenvector k's |p_mic|^2 in the sin m=5 pattern" },
+        eig_fraction_m6c: [Real; 8] { causality: calculated_parameter, unit: "1",
+            description: "Fraction of eigenvector k's |p_mic|^2 in the cos m=6 pattern" },
     }
 }
+
+/// Slots of the `eig_*` arrays: more than rigs have near the unstable modes (5, the
+/// symmetric rig and each of the 200 random rigs of the no-hang test); further ones are left
+/// out (`eig_count` still counts them).
+pub const EIG_SLOTS: usize = 8;
 
 /// One per-tube quantity: the all-tube variable, the per-tube array and the nominal value.
 /// Tube k's value is `per_tube[k] * (all / nominal)`, so the per-tube arrays (defaults: the
@@ -268,10 +288,29 @@ const MODEL_UNITS: &[UnitDef] = &[
     units::M,
     units::M_PER_S,
     units::ONE,
+    units::HZ,
+    units::PER_S,
     UnitDef::new("m/(s.V)").kg(-1).m(-1).s(2).a(1),
 ];
 
 impl AnnularRijke {
+    fn write_modes(modes: &[ModeNear], v: &mut PlantVars) {
+        v.eig_count = modes.len() as i32;
+        v.eig_labels = modes
+            .iter()
+            .map(|m| m.label.as_str())
+            .collect::<Vec<_>>()
+            .join(",");
+        for k in 0..EIG_SLOTS {
+            let m = modes.get(k);
+            v.eig_freq[k] = m.map_or(0.0, |m| m.freq_hz);
+            v.eig_growth_rate[k] = m.map_or(0.0, |m| m.growth_rate);
+            v.eig_fraction_m5c[k] = m.map_or(0.0, |m| m.fraction[0]);
+            v.eig_fraction_m5s[k] = m.map_or(0.0, |m| m.fraction[1]);
+            v.eig_fraction_m6c[k] = m.map_or(0.0, |m| m.fraction[2]);
+        }
+    }
+
     fn write_outputs(plant: &Plant, v: &mut PlantVars) {
         v.p_mic.copy_from_slice(plant.p_mic());
         let m = plant.modal_pressures();
@@ -348,6 +387,7 @@ impl CoSimModel for AnnularRijke {
             ),
         );
         Self::write_outputs(&plant, v);
+        Self::write_modes(&plant.modes_near_unstable()?, v);
         self.plant = Some(plant);
         Ok(())
     }
@@ -435,6 +475,11 @@ independent sample per tube every 1/8192 s of absolute time, deterministic for a
 <li>Initial state along the unstable eigenvectors of cos 5, sin 5, cos 6, scaled to
 <code>a0_*</code> Pa of modal pressure; sin 5 starts a quarter period behind cos 5 (a spinning
 start). All zero: start from rest.</li>
+<li>Calculated parameters <code>eig_count</code>, <code>eig_labels</code>, <code>eig_freq</code>,
+<code>eig_growth_rate</code>, <code>eig_fraction_*</code>: the rig's eigenvalues near the unstable
+modes (540-580 Hz, decaying slower than 20 1/s), labelled m5a, m5b, m6 or other, from the
+decomposition built at ExitInitializationMode (readable from then on; 0 and empty before), so a
+study of asymmetric rigs reads them instead of decomposing the rig again.</li>
 <li>Outputs at a communication point depend on the state only (no direct feedthrough from
 <code>v_act</code>).</li>
 </ul>

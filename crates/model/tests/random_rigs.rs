@@ -79,6 +79,7 @@ fn build_rigs(range: std::ops::Range<usize>) {
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     let mut times = Vec::with_capacity(range.len());
     let mut reference = 0;
+    let mut most_modes = 0;
     for i in 0..range.end {
         let p = rig(i, &mut rng);
         if i < range.start {
@@ -94,11 +95,15 @@ fn build_rigs(range: std::ops::Range<usize>) {
                 rig: q.clone(),
                 ..PlantConfig::default()
             });
-            let modes = if i % 10 == 0 {
-                unstable_modes(&q).map(Some)
-            } else {
-                Ok(None)
-            };
+            // What the plant FMU's ExitInitializationMode computes: the plant and its
+            // eigenvalues near the unstable modes; every 10th rig also by a new decomposition.
+            let modes = plant.as_ref().map_err(|e| e.clone()).and_then(|p| {
+                let m = p.modes_near_unstable()?;
+                if i % 10 == 0 {
+                    assert_eq!(unstable_modes(&q)?, m, "rig {i}");
+                }
+                Ok(m)
+            });
             let _ = tx.send((t0.elapsed(), plant.map(|p| p.propagation()), modes));
         });
         let (dt, prop, modes) = rx.recv_timeout(LIMIT).unwrap_or_else(|_| {
@@ -113,18 +118,17 @@ fn build_rigs(range: std::ops::Range<usize>) {
         }
         let modes = modes.unwrap_or_else(|e| panic!("rig {i}: {e}"));
         // (A 5 % spread can move every mode of the band to decay: no count is asserted.)
-        if let Some(m) = modes {
-            assert!(
-                m.iter().all(|m| m.growth_rate.is_finite()),
-                "rig {i}: {m:?}"
-            );
-        }
+        assert!(
+            modes.iter().all(|m| m.growth_rate.is_finite()),
+            "rig {i}: {modes:?}"
+        );
+        most_modes = most_modes.max(modes.len());
         times.push(dt.as_secs_f64());
     }
     times.sort_by(f64::total_cmp);
     let n = times.len();
     println!(
-        "rigs {range:?}: built in median {:.2} s, max {:.2} s; {reference} fell back to the reference propagation",
+        "rigs {range:?}: built in median {:.2} s, max {:.2} s; {reference} fell back to the reference propagation; at most {most_modes} modes near the unstable ones",
         times[n / 2],
         times[n - 1]
     );

@@ -275,3 +275,140 @@ fn fmi3_per_tube_checks_name_the_tube() {
     f.init();
     assert_eq!(f.step(0.0, H), fmi3::OK, "{}", f.rec.dump());
 }
+
+/// The FMI 2.0 `eig_*` calculated parameters of an instance set to `c` (or the nominal rig).
+fn fmi2_modes(c: Option<&Case>) -> (i32, String, [Vec<f64>; 5]) {
+    let f = fmu2();
+    assert_eq!(f.setup(0.0, None), fmi2::OK);
+    assert_eq!(f.enter(), fmi2::OK);
+    if let Some(c) = c {
+        assert_eq!(f.set_real(&[vr2("Lt")], &[c.all_lt]), fmi2::OK);
+        for (name, vals) in [
+            ("tube_heat_gain", &c.heat_gain),
+            ("tube_Lt", &c.lt),
+            ("tube_xg", &c.xg),
+            ("tube_T_ds", &c.t_ds),
+        ] {
+            assert_eq!(f.set_real(&elements(name), vals), fmi2::OK, "{name}");
+        }
+    }
+    assert_eq!(f.exit(), fmi2::OK, "{}", f.rec.dump());
+    let n = f.get_integer(&[vr2("eig_count")]).unwrap()[0];
+    let labels = f.get_string(&[vr2("eig_labels")]).unwrap().remove(0);
+    let arr = |name: &str| {
+        let vrs: Vec<u32> = (1..=rijke_fmu_models::plant::EIG_SLOTS)
+            .map(|k| vr2(&format!("{name}[{k}]")))
+            .collect();
+        f.get_real(&vrs).unwrap()
+    };
+    let vals = [
+        "eig_freq",
+        "eig_growth_rate",
+        "eig_fraction_m5c",
+        "eig_fraction_m5s",
+        "eig_fraction_m6c",
+    ]
+    .map(arr);
+    (n, labels, vals)
+}
+
+/// The nominal rig's eigenvalues near the unstable modes, read from the FMU after
+/// initialization: the paper's m = 5 pair at 557 Hz and cos 6 at 560 Hz, growing at 0.31 and
+/// 0.45 1/s (Fig. 12), the pair degenerate.
+#[test]
+fn fmi2_eigenvalues_of_the_nominal_rig_are_the_papers() {
+    let (n, labels, [freq, growth, f5c, f5s, f6c]) = fmi2_modes(None);
+    let labels: Vec<&str> = labels.split(',').collect();
+    assert_eq!(labels.len(), n as usize);
+    let at = |l: &str| {
+        labels
+            .iter()
+            .position(|x| *x == l)
+            .unwrap_or_else(|| panic!("{l}: {labels:?}"))
+    };
+    let (a, b, c6) = (at("m5a"), at("m5b"), at("m6"));
+    assert!(
+        (freq[a] - 557.3).abs() < 0.1 && (freq[c6] - 560.2).abs() < 0.1,
+        "{freq:?}"
+    );
+    assert!(
+        (growth[a] - 0.31).abs() < 0.01 && (growth[c6] - 0.45).abs() < 0.01,
+        "{growth:?}"
+    );
+    assert!((freq[b] - freq[a]).abs() < 1e-9);
+    assert!(f5c[a] + f5s[a] > 0.999 && f6c[c6] > 0.999);
+    // Slots beyond the count are zero.
+    assert!(freq[n as usize..].iter().all(|&x| x == 0.0));
+}
+
+/// A general asymmetry: the FMU's eigenvalues are the full 976-state matrix's (an
+/// independent dense solve) in the band, and equal the library's `unstable_modes` of the
+/// same rig; the FMI 3.0 arrays hold the same values.
+#[test]
+fn eigenvalues_of_an_asymmetric_rig_are_the_full_matrixs() {
+    use rijke_model::plant::modes::{unstable_modes, BAND_HZ, MIN_GROWTH};
+    let c = case();
+    let (n, labels, [freq, growth, f5c, f5s, f6c]) = fmi2_modes(Some(&c));
+    let rig = library_rig(&c);
+    let lib = unstable_modes(&rig).unwrap();
+    assert_eq!(n as usize, lib.len());
+    let lib_labels: Vec<&str> = lib.iter().map(|m| m.label.as_str()).collect();
+    assert_eq!(labels, lib_labels.join(","));
+    for (k, m) in lib.iter().enumerate() {
+        assert_eq!(
+            [freq[k], growth[k], f5c[k], f5s[k], f6c[k]],
+            [
+                m.freq_hz,
+                m.growth_rate,
+                m.fraction[0],
+                m.fraction[1],
+                m.fraction[2]
+            ]
+        );
+    }
+    let net = rijke_model::rig::network::build(&rig, rig.speakers.gain).unwrap();
+    let full = rijke_model::lti::eig::eigenvalues(&net.ss.a).unwrap();
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let in_band: Vec<_> = full
+        .iter()
+        .filter(|l| {
+            let f = l.im / two_pi;
+            f >= BAND_HZ.0 && f <= BAND_HZ.1 && l.re > MIN_GROWTH
+        })
+        .collect();
+    assert_eq!(in_band.len(), n as usize, "{in_band:?}");
+    for k in 0..n as usize {
+        let (re, im) = (growth[k], two_pi * freq[k]);
+        let d = in_band
+            .iter()
+            .map(|w| (w.re - re).hypot(w.im - im))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            d < 1e-8 * im,
+            "mode {k} ({re} + {im} i) vs the full matrix: {d:e}"
+        );
+    }
+    // The pair splits.
+    let f = |l: &str| freq[labels.split(',').position(|x| x == l).unwrap()];
+    assert!(f("m5b") - f("m5a") > 1e-3, "{labels} {freq:?}");
+
+    let f3 = fmu3();
+    assert_eq!(f3.enter(), fmi3::OK);
+    assert_eq!(f3.set_f64(&[f3.vr("Lt")], &[c.all_lt]), fmi3::OK);
+    let vrs = [
+        f3.vr("tube_heat_gain"),
+        f3.vr("tube_Lt"),
+        f3.vr("tube_xg"),
+        f3.vr("tube_T_ds"),
+    ];
+    let vals: Vec<f64> = [c.heat_gain, c.lt, c.xg, c.t_ds].concat();
+    assert_eq!(f3.set_f64(&vrs, &vals), fmi3::OK);
+    assert_eq!(f3.exit(), fmi3::OK, "{}", f3.rec.dump());
+    assert_eq!(f3.get_i32(&[f3.vr("eig_count")]).unwrap(), vec![n]);
+    assert_eq!(
+        f3.get_string(&[f3.vr("eig_labels")]).unwrap(),
+        vec![labels.clone()]
+    );
+    assert_eq!(f3.get_f64(&[f3.vr("eig_freq")]).unwrap(), freq);
+    assert_eq!(f3.get_f64(&[f3.vr("eig_growth_rate")]).unwrap(), growth);
+}

@@ -34,7 +34,12 @@ pub struct ModeNear {
 pub fn unstable_modes(p: &RigParams) -> Result<Vec<ModeNear>, String> {
     p.validate()?;
     let net = network::build(p, p.speakers.gain)?;
-    let fast = FastPropagator::new(&net, 1.0 / 8192.0)?;
+    modes_of(&FastPropagator::new(&net, 1.0 / 8192.0)?)
+}
+
+/// [`unstable_modes`] from a fast propagator of the rig's network (the plant's own: its
+/// decomposition does not depend on the step or the instruction set).
+pub fn modes_of(fast: &FastPropagator) -> Result<Vec<ModeNear>, String> {
     let pats = tube_patterns();
     let at = |az: Azimuthal| pats.iter().position(|q| *q == az).expect("a tube pattern");
     let idx = CONTROLLED.map(at);

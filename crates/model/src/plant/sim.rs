@@ -152,6 +152,15 @@ impl Plant {
         }
     }
 
+    /// The eigenvalues near the unstable modes ([`super::modes::unstable_modes`]), from the
+    /// fast propagator's decomposition (the reference engine decomposes the rig anew).
+    pub fn modes_near_unstable(&self) -> Result<Vec<super::modes::ModeNear>, String> {
+        match &self.engine {
+            Engine::Fast(f) => super::modes::modes_of(f),
+            Engine::Reference(_) => super::modes::unstable_modes(&self.cfg.rig),
+        }
+    }
+
     /// The fast propagator's units (sizes, conditioning), empty for the reference.
     pub fn unit_info(&self) -> Vec<UnitInfo> {
         match &self.engine {

@@ -46,6 +46,8 @@ const PIN_V: usize = 0;
 const PIN_N: usize = N_SPEAKERS;
 const PIN_D: usize = N_SPEAKERS + N_TUBES;
 const N_PIN: usize = N_SPEAKERS + 2 * N_TUBES;
+// A unit sees at most every pattern input: the kernel's generic loop holds them all.
+const _: () = assert!(N_PIN <= kernel::MAX_GENERIC_IN);
 /// Pattern outputs: `p_b`, then `u_us_b`.
 const POUT_U: usize = N_TUBES;
 const N_POUT: usize = 2 * N_TUBES;

@@ -476,7 +476,11 @@ fn step_fixed<O: Ops, const NI: usize, const NO: usize, const S: usize, const MA
 /// outputs are summed in a second pass (same expressions, same bits).
 const MAX_GENERIC_OUT: usize = 32;
 
-/// Any number of inputs and outputs: the same expressions, in loops of run-time length.
+/// Most inputs of the generic loop (the rig's general asymmetry: 6 voltage patterns and 12
+/// noise and 12 excess patterns).
+pub(crate) const MAX_GENERIC_IN: usize = 32;
+
+/// Any number of inputs (up to [`MAX_GENERIC_IN`]) and outputs: the same expressions, in loops of run-time length.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn step_generic<O: Ops>(
@@ -489,10 +493,20 @@ fn step_generic<O: Ops>(
     feed: Option<Feed>,
     y: &mut [f64],
 ) {
-    let g: Vec<(usize, O::V)> = (0..shape.inputs)
-        .filter(|&i| u[i] != 0.0)
-        .map(|i| (shape.g(i), o.splat(u[i])))
-        .collect();
+    // The active inputs on the stack (no allocation per step; the rig has at most 30).
+    let mut active = [(0, o.splat(0.0)); MAX_GENERIC_IN];
+    let mut n = 0;
+    for (i, &ui) in u.iter().enumerate() {
+        if ui != 0.0 {
+            debug_assert!(
+                n < MAX_GENERIC_IN,
+                "more than {MAX_GENERIC_IN} active inputs"
+            );
+            active[n] = (shape.g(i), o.splat(ui));
+            n += 1;
+        }
+    }
+    let g = &active[..n];
     let fused = shape.outputs <= MAX_GENERIC_OUT;
     let mut acc = [o.splat(0.0); MAX_GENERIC_OUT];
     let acc = &mut acc[..shape.outputs.min(MAX_GENERIC_OUT)];
@@ -502,7 +516,7 @@ fn step_generic<O: Ops>(
         .zip(q0.chunks_exact(2))
         .zip(q.chunks_exact_mut(2))
     {
-        let (nr, ni) = advance(o, k, x, &g);
+        let (nr, ni) = advance(o, k, x, g);
         z[0] = nr;
         z[1] = ni;
         if fused {

@@ -703,6 +703,19 @@ fn main() {
             gb as f64 / sb as f64
         ),
     );
+    // Its own limit, as the symmetric plant's above (the bandwidth over its working set):
+    // what any kernel of this formulation needs, against the symmetric FMU doStep.
+    let gbw = throughput::read_gbps(isa, gb, 3).unwrap();
+    let glimit = (gf as f64 / (peak * 1e3)).max(gb as f64 / (gbw * 1e3));
+    row(
+        "  its limit = max(flops / peak, bytes / bandwidth, same size)",
+        format!("{glimit:.2} us"),
+        format!(
+            "{gbw:.0} GB/s; doStep {:.1}x; limit {:.1}x symm.",
+            us_general / glimit,
+            glimit / us_step
+        ),
+    );
     let (_, _, build_r, us_ref) = time_asym(
         PlantConfig {
             propagation: Propagation::Reference,

@@ -1,7 +1,7 @@
 //! The performance table of issue 7, in one run on one machine:
-//! `cargo bench --bench perf` (packages the FMUs into `target/fmu` if they are missing:
-//! delete them after changing the model; the Python rows need `.venv` with numpy, scipy and
-//! fmpy, `bash scripts/python-env.sh`, or `RIJKE_PYTHON`).
+//! `cargo bench --bench perf` (packages the FMUs from this tree into `target/bench-perf`
+//! first; the Python rows need `.venv` with numpy, scipy and fmpy,
+//! `bash scripts/python-env.sh`, or `RIJKE_PYTHON`).
 //!
 //! The plant's limit is measured with the instruction set its kernels run with (the best
 //! the CPU has, or `RIJKE_SIMD`): its multiply-add peak (FMA where the kernels fuse) and its
@@ -20,7 +20,7 @@ use rijke_model::plant::{Plant, PlantConfig, Propagation};
 use rijke_model::rig::symmetry::eigenvalues_by_symmetry;
 use rijke_model::rig::{network, RigParams};
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 use std::time::{Duration, Instant};
 use wide::f64x4;
@@ -139,12 +139,11 @@ fn row(name: &str, value: String, ratio: String) {
 }
 
 fn main() {
-    let fmu_dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/target/fmu"));
-    let plant_fmu = fmu_dir.join("2.0/AnnularRijke.fmu");
-    let ctrl_fmu = fmu_dir.join("2.0/ModalLQG.fmu");
-    if !plant_fmu.exists() || !ctrl_fmu.exists() {
-        rijke::package::package_all(&fmu_dir).expect("packaging the FMUs");
-    }
+    // Packaged anew from this tree every run (seconds when the FMU crates are built), so
+    // that the rows never time FMUs left over from an older model.
+    let fmu_dir = rijke::package::target_dir().join("bench-perf");
+    let packaged = rijke::package::package_all(&fmu_dir).expect("packaging the FMUs");
+    let (plant_fmu, ctrl_fmu) = (packaged.fmi2[0].clone(), packaged.fmi2[1].clone());
     println!("{:<58} {:>16} {:>22}", "quantity", "measured", "ratio");
 
     // 1. FMU instantiate + initialize, and the plant's doStep.

@@ -102,7 +102,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let dir = version_dir(&args.fmu_dir, version);
     let plant_fmu = dir.join("AnnularRijke.fmu");
     let ctrl_fmu = dir.join("ModalLQG.fmu");
-    if args.repackage || !plant_fmu.exists() || !ctrl_fmu.exists() {
+    if args.repackage || stale(&plant_fmu) || stale(&ctrl_fmu) {
         eprintln!("packaging the FMUs into {} ...", args.fmu_dir.display());
         package_all(&args.fmu_dir).map_err(anyhow::Error::msg)?;
     }
@@ -178,4 +178,18 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         args.out_dir.display()
     );
     Ok(())
+}
+
+/// Whether `fmu` is missing or older than this executable: then it may come from older model
+/// code (cargo rebuilds `rijke` whenever a model crate changes), and the run packages anew.
+fn stale(fmu: &std::path::Path) -> bool {
+    let modified = |p: &std::path::Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    match (
+        modified(fmu),
+        std::env::current_exe().ok().as_deref().and_then(modified),
+    ) {
+        (Some(f), Some(exe)) => f < exe,
+        (Some(_), None) => false,
+        (None, _) => true,
+    }
 }

@@ -91,6 +91,14 @@ pub fn plant_modes(sim: &mut Simulation) -> Result<Vec<ModeNear>, String> {
     let plant = sim
         .instance_mut(PLANT)
         .ok_or_else(|| format!("no instance {PLANT}"))?;
+    // An FMU packaged before the eigenvalues were calculated parameters lacks them.
+    if plant.variable("eig_count").is_err() {
+        return Err(
+            "the plant FMU has no variable eig_count: it was packaged by an older \
+                    rijke; package it again (`rijke package`)"
+                .into(),
+        );
+    }
     let mut get = |name: String| plant.get(&name).map_err(|e| e.to_string());
     let count = match get("eig_count".into())? {
         Value::Integer(n) => n.max(0) as usize,

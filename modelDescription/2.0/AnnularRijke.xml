@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AnnularRijke" guid="{6ec8605e-a5d5-7cee-0a9e-5b2cfa1c607e}" description="Annular Rijke tube (Gelbert et al. 2012): 976-state acoustic network of 12 heated tubes and an annulus, with heat-release saturation and noise" author="rijke project" version="0.1.0" license="MIT" generationTool="rijke-fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AnnularRijke" guid="{e905a81f-4073-b2a8-e3c4-e7b888e03c4e}" description="Annular Rijke tube (Gelbert et al. 2012): 976-state acoustic network of 12 heated tubes and an annulus, with heat-release saturation and noise" author="rijke project" version="0.1.0" license="MIT" generationTool="rijke-fmi-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AnnularRijke" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -461,7 +461,7 @@
     <ScalarVariable name="tube_heat_gain[12]" valueReference="138" description="Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" max="10.0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="eig_count" valueReference="139" description="Eigenvalues of the rig near the unstable modes: 540-580 Hz, decaying slower than 20 1/s, by frequency (from the plant's decomposition at ExitInitializationMode; 0 before)" causality="calculatedParameter" variability="fixed">
+    <ScalarVariable name="eig_count" valueReference="139" description="Eigenvalues of the rig near the unstable modes: 540-580 Hz, decaying slower than 20 1/s, by frequency (from the plant's decomposition)" causality="calculatedParameter" variability="fixed">
       <Integer/>
     </ScalarVariable>
     <ScalarVariable name="eig_labels" valueReference="140" description="Their labels, comma-separated: m5a, m5b (the m=5 pair, lower frequency first), m6, other (controlled patterns under half of the eigenvector's microphone pressure)" causality="calculatedParameter" variability="fixed">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="AnnularRijke" instantiationToken="{b0747352-fae5-01db-df94-4e55aa9a83e5}" description="Annular Rijke tube (Gelbert et al. 2012): 976-state acoustic network of 12 heated tubes and an annulus, with heat-release saturation and noise" author="rijke project" version="0.1.0" license="MIT" generationTool="rijke-fmi-export 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="AnnularRijke" instantiationToken="{525591f4-9436-2ae1-0e84-f1b0d5bc37cd}" description="Annular Rijke tube (Gelbert et al. 2012): 976-state acoustic network of 12 heated tubes and an annulus, with heat-release saturation and noise" author="rijke project" version="0.1.0" license="MIT" generationTool="rijke-fmi-export 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="AnnularRijke" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" canHandleVariableCommunicationStepSize="true"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -100,7 +100,7 @@
     <Float64 name="tube_heat_gain" valueReference="35" description="Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" causality="parameter" variability="fixed" unit="1" min="0.0" max="10.0" start="0.5 0.5 0.5 0.5 0.5 0.5 0.5 0.5 0.5 0.5 0.5 0.5">
       <Dimension start="12"/>
     </Float64>
-    <Int32 name="eig_count" valueReference="36" description="Eigenvalues of the rig near the unstable modes: 540-580 Hz, decaying slower than 20 1/s, by frequency (from the plant's decomposition at ExitInitializationMode; 0 before)" causality="calculatedParameter" variability="fixed"/>
+    <Int32 name="eig_count" valueReference="36" description="Eigenvalues of the rig near the unstable modes: 540-580 Hz, decaying slower than 20 1/s, by frequency (from the plant's decomposition)" causality="calculatedParameter" variability="fixed"/>
     <String name="eig_labels" valueReference="37" description="Their labels, comma-separated: m5a, m5b (the m=5 pair, lower frequency first), m6, other (controlled patterns under half of the eigenvector's microphone pressure)" causality="calculatedParameter" variability="fixed"/>
     <Float64 name="eig_freq" valueReference="38" description="Frequency of eigenvalue k (0 beyond eig_count)" causality="calculatedParameter" variability="fixed" unit="Hz">
       <Dimension start="8"/>

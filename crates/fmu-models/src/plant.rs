@@ -96,7 +96,7 @@ rijke_fmi_export::variables! {
         tube_heat_gain: [Real; 12] { causality: parameter, unit: "1", start: tube().heat_gain, min: 0.0, max: 10.0,
             description: "Heat-release gain of grid k: heat_gain tube_heat_gain[k] / start(tube_heat_gain)" },
         eig_count: Integer { causality: calculated_parameter,
-            description: "Eigenvalues of the rig near the unstable modes: 540-580 Hz, decaying slower than 20 1/s, by frequency (from the plant's decomposition at ExitInitializationMode; 0 before)" },
+            description: "Eigenvalues of the rig near the unstable modes: 540-580 Hz, decaying slower than 20 1/s, by frequency (from the plant's decomposition)" },
         eig_labels: String { causality: calculated_parameter,
             description: "Their labels, comma-separated: m5a, m5b (the m=5 pair, lower frequency first), m6, other (controlled patterns under half of the eigenvector's microphone pressure)" },
         eig_freq: [Real; 8] { causality: calculated_parameter, unit: "Hz",
@@ -278,6 +278,9 @@ pub const MAX_INTERNAL_STEPS: f64 = (1u64 << 24) as f64;
 /// The AnnularRijke model: the plant is built at the end of initialization.
 pub struct AnnularRijke {
     plant: Option<Plant>,
+    /// The plant built in Initialization Mode for a Get of its outputs or eigenvalues;
+    /// ExitInitializationMode takes it if the parameters are still the same.
+    prepared: Option<Plant>,
 }
 
 const MODEL_UNITS: &[UnitDef] = &[
@@ -341,7 +344,10 @@ impl CoSimModel for AnnularRijke {
     };
 
     fn instantiate(_ctx: &Context) -> Result<Self, String> {
-        Ok(AnnularRijke { plant: None })
+        Ok(AnnularRijke {
+            plant: None,
+            prepared: None,
+        })
     }
 
     fn validate(v: &PlantVars) -> Result<(), String> {
@@ -371,7 +377,11 @@ impl CoSimModel for AnnularRijke {
         ctx: &Context,
     ) -> Result<(), String> {
         let t0 = std::time::Instant::now();
-        let plant = Plant::new(config(v))?;
+        let cfg = config(v);
+        let plant = match self.prepared.take() {
+            Some(p) if *p.config() == cfg => p,
+            _ => Plant::new(cfg)?,
+        };
         if start_time != 0.0 {
             ctx.log(
                 "logModel",
@@ -389,6 +399,14 @@ impl CoSimModel for AnnularRijke {
         Self::write_outputs(&plant, v);
         Self::write_modes(&plant.modes_near_unstable()?, v);
         self.plant = Some(plant);
+        Ok(())
+    }
+
+    fn initialization_values(&mut self, v: &mut PlantVars, _ctx: &Context) -> Result<(), String> {
+        let plant = Plant::new(config(v))?;
+        Self::write_outputs(&plant, v);
+        Self::write_modes(&plant.modes_near_unstable()?, v);
+        self.prepared = Some(plant);
         Ok(())
     }
 
@@ -478,8 +496,9 @@ start). All zero: start from rest.</li>
 <li>Calculated parameters <code>eig_count</code>, <code>eig_labels</code>, <code>eig_freq</code>,
 <code>eig_growth_rate</code>, <code>eig_fraction_*</code>: the rig's eigenvalues near the unstable
 modes (540-580 Hz, decaying slower than 20 1/s), labelled m5a, m5b, m6 or other, from the
-decomposition built at ExitInitializationMode (readable from then on; 0 and empty before), so a
-study of asymmetric rigs reads them instead of decomposing the rig again.</li>
+decomposition of the plant, so a study of asymmetric rigs reads them instead of decomposing the rig
+again. A Get of them or of an output in Initialization Mode builds the plant from the parameters
+set so far (ExitInitializationMode then reuses it).</li>
 <li>Outputs at a communication point depend on the state only (no direct feedthrough from
 <code>v_act</code>).</li>
 </ul>

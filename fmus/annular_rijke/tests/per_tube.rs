@@ -412,3 +412,55 @@ fn eigenvalues_of_an_asymmetric_rig_are_the_full_matrixs() {
     assert_eq!(f3.get_f64(&[f3.vr("eig_freq")]).unwrap(), freq);
     assert_eq!(f3.get_f64(&[f3.vr("eig_growth_rate")]).unwrap(), growth);
 }
+
+/// In Initialization Mode a Get of the eigenvalues or of an output computes them from the
+/// parameters set so far: the nominal rig's, then the asymmetric rig's once it is set, the
+/// values ExitInitializationMode then keeps (bit for bit). A Get of a parameter never
+/// needs that; invalid parameters refuse the Get of a computed value, naming the tube, and
+/// a corrected value computes again.
+#[test]
+fn fmi2_calculated_values_in_initialization_mode_follow_the_parameters() {
+    let c = case();
+    let f = fmu2();
+    assert_eq!(f.setup(0.0, None), fmi2::OK);
+    assert_eq!(f.enter(), fmi2::OK);
+    let freq: Vec<u32> = (1..=3).map(|k| vr2(&format!("eig_freq[{k}]"))).collect();
+    let (p_mic, count) = (elements("p_mic"), vr2("eig_count"));
+    let nominal = f.get_real(&freq).unwrap();
+    let (want_n, _, [want_freq, ..]) = fmi2_modes(None);
+    assert_eq!(nominal, want_freq[..3].to_vec());
+    assert_eq!(f.get_integer(&[count]).unwrap(), vec![want_n]);
+    assert_eq!(f.set_real(&[vr2("Lt")], &[c.all_lt]), fmi2::OK);
+    for (name, vals) in [
+        ("tube_heat_gain", &c.heat_gain),
+        ("tube_Lt", &c.lt),
+        ("tube_xg", &c.xg),
+        ("tube_T_ds", &c.t_ds),
+    ] {
+        assert_eq!(f.set_real(&elements(name), vals), fmi2::OK, "{name}");
+    }
+    let in_init = f.get_real(&freq).unwrap();
+    let p_in_init = f.get_real(&p_mic).unwrap();
+    assert_ne!(in_init, nominal, "the values follow the parameters");
+    assert!(p_in_init.iter().any(|&p| p != 0.0), "{p_in_init:?}");
+    assert_eq!(f.exit(), fmi2::OK, "{}", f.rec.dump());
+    let bits = |v: Vec<f64>| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(f.get_real(&freq).unwrap()), bits(in_init));
+    assert_eq!(bits(f.get_real(&p_mic).unwrap()), bits(p_in_init));
+
+    assert_eq!(f.reset(), fmi2::OK);
+    assert_eq!(f.setup(0.0, None), fmi2::OK);
+    assert_eq!(f.enter(), fmi2::OK);
+    assert_eq!(f.set_real(&[vr2("tube_xg[4]")], &[0.3]), fmi2::OK);
+    assert_eq!(f.get_real(&[vr2("tube_xg[4]")]).unwrap(), vec![0.3]);
+    f.rec.clear();
+    assert!(f.get_real(&freq).is_err(), "invalid parameters");
+    let log = f.rec.dump();
+    assert!(
+        log.contains("tube 4") && log.contains("invalid parameters"),
+        "{log}"
+    );
+    assert_eq!(f.set_real(&[vr2("tube_xg[4]")], &[0.0885]), fmi2::OK);
+    assert!(f.get_real(&freq).is_ok(), "{}", f.rec.dump());
+    assert_eq!(f.exit(), fmi2::OK);
+}

@@ -24,7 +24,7 @@ use super::face::{Face, Op};
 use super::machine::{self, Mask, State};
 use super::model::{CoSimModel, Context, Experiment, LogSink, Logger, Status, StepResult};
 use super::snapshot::{self, LayerState, Snapshot};
-use super::vars::{Layout, ScalarMut, Value, VarKind, Variables};
+use super::vars::{Causality, Layout, ScalarMut, Value, VarKind, Variables};
 use std::ffi::CString;
 use std::marker::PhantomData;
 
@@ -49,6 +49,9 @@ pub struct Instance<M: CoSimModel, F: Face> {
     pub(crate) strings: Vec<CString>,
     /// FMU states handed out by this instance and not yet freed (addresses).
     pub(crate) snapshots: Vec<*mut Snapshot>,
+    /// In Initialization Mode: whether the outputs and calculated parameters were computed
+    /// ([`CoSimModel::initialization_values`]) from the variables as they are now.
+    init_values_current: bool,
     face: PhantomData<F>,
 }
 
@@ -91,6 +94,7 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
             terminate_requested: false,
             strings: Vec::new(),
             snapshots: Vec::new(),
+            init_values_current: false,
             face: PhantomData,
         })
     }
@@ -236,8 +240,43 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
             }
         }
         self.state = State::InitializationMode;
+        self.init_values_current = false;
         self.log_event(&format!("{func}: -> {}", F::state_name(self.state)));
         Status::Ok
+    }
+
+    /// Before a Get in Initialization Mode that reads an output or a calculated parameter:
+    /// lets the model compute them from the current variables (once per change), so that
+    /// they are the values of these parameters, not left-overs. Invalid parameters reject
+    /// the Get (nothing else changes).
+    fn ensure_initialization_values(
+        &mut self,
+        func: &str,
+        mut idx: impl Iterator<Item = u32>,
+    ) -> Result<(), Status> {
+        if self.state != State::InitializationMode || self.init_values_current {
+            return Ok(());
+        }
+        let computed = |i: u32| {
+            matches!(self.layout.lookup(i), Some((d, _))
+                if matches!(d.causality, Causality::Output | Causality::CalculatedParameter))
+        };
+        if !idx.any(computed) {
+            return Ok(());
+        }
+        if let Err(e) = M::validate(&self.vars) {
+            return Err(self.reject(&format!(
+                "{func}: outputs and calculated parameters cannot be computed from invalid \
+                 parameters: {e}"
+            )));
+        }
+        match self.model.initialization_values(&mut self.vars, &self.ctx) {
+            Ok(()) => {
+                self.init_values_current = true;
+                Ok(())
+            }
+            Err(e) => Err(self.reject(&format!("{func}: {e}"))),
+        }
     }
 
     pub(crate) fn exit_initialization_mode(&mut self, func: &str) -> Status {
@@ -334,6 +373,7 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
         idx: &[u32],
     ) -> Result<Vec<Value>, Status> {
         self.check_state(func, Op::Get)?;
+        self.ensure_initialization_values(func, idx.iter().copied())?;
         let mut out = Vec::with_capacity(idx.len());
         for &i in idx {
             self.check_kind(func, i, kind)?;
@@ -352,10 +392,13 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
     pub(crate) fn get_reals(
         &mut self,
         func: &str,
-        idx: impl Iterator<Item = u32>,
+        idx: impl Iterator<Item = u32> + Clone,
         out: &mut [f64],
     ) -> Status {
         if let Err(s) = self.check_state(func, Op::Get) {
+            return s;
+        }
+        if let Err(s) = self.ensure_initialization_values(func, idx.clone()) {
             return s;
         }
         for (i, o) in idx.zip(out) {
@@ -420,6 +463,7 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
                 slot.set(v);
             }
         }
+        self.init_values_current = false;
         if tunable {
             if let Err(e) = M::validate(&self.vars) {
                 for (i, v) in old.into_iter().rev() {
@@ -464,6 +508,7 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
                 *slot = x;
             }
         }
+        self.init_values_current = false;
         Status::Ok
     }
 
@@ -555,6 +600,7 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
         self.ctx.experiment = s.layer.experiment;
         self.last_successful_time = s.layer.last_successful_time;
         self.terminate_requested = s.layer.terminate_requested;
+        self.init_values_current = false;
         Status::Ok
     }
 

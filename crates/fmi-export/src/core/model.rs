@@ -216,6 +216,18 @@ pub trait CoSimModel: Sized + Send + 'static {
         Ok(())
     }
 
+    /// In Initialization Mode, before a Get of an output or a calculated parameter: compute
+    /// them from the variables as they are (valid: [`validate`](Self::validate) passed).
+    /// Called again only after a variable changed. Default: nothing (their values are known
+    /// from instantiation, or are start values until ExitInitializationMode).
+    fn initialization_values(
+        &mut self,
+        _vars: &mut Self::Vars,
+        _ctx: &Context,
+    ) -> Result<(), String> {
+        Ok(())
+    }
+
     /// ExitInitializationMode: all parameters and inputs are known; must compute the
     /// outputs. An `Err` is a model failure (FMI 2.0: state Error; FMI 3.0: Terminated).
     fn initialize(

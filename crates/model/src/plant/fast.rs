@@ -25,12 +25,13 @@ use super::exact::{speaker_patterns, tube_pattern_columns, Transformed};
 use super::kernel;
 use super::simd::{Isa, Kernel, Ops, Packed, Token};
 use crate::lti::c2d::c2d_zoh;
+use crate::lti::connect::sparse_left;
 use crate::lti::eig::{condition_1, eigen, eigen_packed, inverse, packed_columns};
 use crate::lti::StateSpace;
 use crate::rig::modal::{act_basis, mic_basis, tube_patterns};
 use crate::rig::network::{self, Network};
 use crate::rig::params::{N_SPEAKERS, N_TUBES};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, Dyn, Matrix};
 use num_complex::Complex64;
 use serde::Serialize;
 
@@ -224,6 +225,46 @@ impl Modal {
             kernel::set(self.shape, q, j, z.re, im);
         }
     }
+}
+
+/// `x s` for a complex `x` and a sparse real `s` (a unit's input, coupling and output
+/// matrices have few nonzeros; a dense complex product of a coupled unit cost a tenth of its
+/// build).
+fn times_sparse<S>(x: &DMatrix<Complex64>, s: Matrix<f64, Dyn, Dyn, S>) -> DMatrix<Complex64>
+where
+    S: nalgebra::RawStorage<f64, Dyn, Dyn>,
+{
+    let one = Complex64::new(1.0, 0.0);
+    let mut out = DMatrix::zeros(x.nrows(), s.ncols());
+    for col in 0..s.ncols() {
+        for row in 0..s.nrows() {
+            let v = s[(row, col)];
+            if v != 0.0 {
+                out.column_mut(col)
+                    .axpy(Complex64::new(v, 0.0), &x.column(row), one);
+            }
+        }
+    }
+    out
+}
+
+/// `s x` for a sparse real `s` and a complex `x`.
+fn sparse_times<S>(s: Matrix<f64, Dyn, Dyn, S>, x: &DMatrix<Complex64>) -> DMatrix<Complex64>
+where
+    S: nalgebra::RawStorage<f64, Dyn, Dyn>,
+{
+    let mut out = DMatrix::zeros(s.nrows(), x.ncols());
+    for row in 0..s.nrows() {
+        for k in 0..s.ncols() {
+            let v = s[(row, k)];
+            if v != 0.0 {
+                for j in 0..x.ncols() {
+                    out[(row, j)] += x[(k, j)] * v;
+                }
+            }
+        }
+    }
+    out
 }
 
 /// The feeder term of a modal unit's outputs from its feeder among the units `before` it
@@ -632,6 +673,12 @@ fn unit_partition(net: &Network, at: &DMatrix<f64>) -> Result<Partition, String>
                 .collect()
         })
         .collect();
+    let mut dependents: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for (i, d) in deps.iter().enumerate() {
+        for &j in d {
+            dependents[j].push(i);
+        }
+    }
     let closure = |seed: &[usize]| -> Vec<usize> {
         let mut inside = vec![false; n];
         let mut stack: Vec<usize> = seed.to_vec();
@@ -660,13 +707,22 @@ fn unit_partition(net: &Network, at: &DMatrix<f64>) -> Result<Partition, String>
             continue;
         }
         closures.push(s.clone());
-        let mut is_seed = vec![false; n];
+        // The states that reach the pattern (itself included): one search backwards along
+        // "depends on" from the seed (not a closure per state: quadratic in a coupled unit).
+        let mut reaches = vec![false; n];
+        let mut stack = seed.clone();
         for &i in &seed {
-            is_seed[i] = true;
+            reaches[i] = true;
         }
-        let (f, r): (Vec<usize>, Vec<usize>) = s
-            .iter()
-            .partition(|&&i| !closure(&[i]).iter().any(|&j| is_seed[j]));
+        while let Some(j) = stack.pop() {
+            for &i in &dependents[j] {
+                if !reaches[i] {
+                    reaches[i] = true;
+                    stack.push(i);
+                }
+            }
+        }
+        let (r, f): (Vec<usize>, Vec<usize>) = s.iter().partition(|&&i| reaches[i]);
         for &i in &s {
             covered[i] = true;
         }
@@ -874,8 +930,9 @@ impl FastPropagator {
         }
         let w = inverse(&u);
         let cond = w.as_ref().map_or(f64::INFINITY, |w| condition_1(&u, w));
-        // A U - U Lambda_R, the pairs' 2x2 blocks [a b; -b a] applied column-wise.
-        let mut r = &arr * &u;
+        // A U - U Lambda_R, the pairs' 2x2 blocks [a b; -b a] applied column-wise (A is
+        // sparse: a few percent of a coupled unit's entries).
+        let mut r = sparse_left(&arr, &u);
         for &(j, pair) in &cols {
             let l = vals[j];
             match pair {
@@ -926,16 +983,14 @@ impl FastPropagator {
                 .map(|l| if l.im == 0.0 { 1.0 } else { 2.0 })
                 .collect();
             let nf = span.len() - nr;
-            let b_r = cplx(b.rows(0, nr).into_owned());
-            let mut vinv_b = &vinv * b_r;
-            let cv = cplx(c.columns(0, nr).into_owned()) * &v;
+            let mut vinv_b = times_sparse(&vinv, b.rows(0, nr));
+            let cv = sparse_times(c.columns(0, nr), &v);
             let mut feed = None;
             if let Some(fu) = feeder {
                 // Sylvester: q = V^-1 x_R - Y~ x_F decouples R from F when
                 // Y~_j (lambda_j I - A_FF) = -(V^-1 A_RF)_j.
-                let arf = cplx(a.view((0, nr), (nr, nf)).into_owned());
                 let aff = cplx(a.view((nr, nr), (nf, nf)).into_owned());
-                let rhs = &vinv * arf;
+                let rhs = times_sparse(&vinv, a.view((0, nr), (nr, nf)));
                 let mut ytil = DMatrix::zeros(m, nf);
                 for j in 0..m {
                     let mt = (DMatrix::identity(nf, nf) * lam[j] - &aff).transpose();
@@ -943,8 +998,7 @@ impl FastPropagator {
                     let y = mt.lu().solve(&r)?;
                     ytil.row_mut(j).copy_from(&y.transpose());
                 }
-                let b_f = cplx(b.rows(nr, nf).into_owned());
-                vinv_b -= &ytil * b_f;
+                vinv_b -= times_sparse(&ytil, b.rows(nr, nf));
                 let rows_f = nf.div_ceil(simd.isa().lanes()) * simd.isa().lanes();
                 let mut c_feed = Packed::zeros(outputs.len() * rows_f);
                 for o in 0..outputs.len() {

@@ -106,12 +106,8 @@ fn elements(name: &str) -> Vec<u32> {
     (1..=12).map(|k| vr2(&format!("{name}[{k}]"))).collect()
 }
 
-#[test]
-fn fmi2_per_tube_scalars_give_the_library_plant() {
-    let c = case();
-    let f = fmu2();
-    assert_eq!(f.setup(0.0, None), fmi2::OK);
-    assert_eq!(f.enter(), fmi2::OK);
+/// Sets `c` through the FMI 2.0 face: `Lt`, then 12 scalars per quantity.
+fn set_case2(f: &fmi2::Fmu, c: &Case) {
     assert_eq!(f.set_real(&[vr2("Lt")], &[c.all_lt]), fmi2::OK);
     for (name, vals) in [
         ("tube_heat_gain", &c.heat_gain),
@@ -121,6 +117,28 @@ fn fmi2_per_tube_scalars_give_the_library_plant() {
     ] {
         assert_eq!(f.set_real(&elements(name), vals), fmi2::OK, "{name}");
     }
+}
+
+/// Sets `c` through the FMI 3.0 face: `Lt`, then one array value reference per quantity.
+fn set_case3(f: &fmi3::Fmu, c: &Case) {
+    assert_eq!(f.set_f64(&[f.vr("Lt")], &[c.all_lt]), fmi3::OK);
+    let vrs = [
+        f.vr("tube_heat_gain"),
+        f.vr("tube_Lt"),
+        f.vr("tube_xg"),
+        f.vr("tube_T_ds"),
+    ];
+    let vals: Vec<f64> = [c.heat_gain, c.lt, c.xg, c.t_ds].concat();
+    assert_eq!(f.set_f64(&vrs, &vals), fmi3::OK, "{}", f.rec.dump());
+}
+
+#[test]
+fn fmi2_per_tube_scalars_give_the_library_plant() {
+    let c = case();
+    let f = fmu2();
+    assert_eq!(f.setup(0.0, None), fmi2::OK);
+    assert_eq!(f.enter(), fmi2::OK);
+    set_case2(&f, &c);
     assert_eq!(f.exit(), fmi2::OK, "{}", f.rec.dump());
     let v_act: Vec<u32> = (1..=6).map(|j| vr2(&format!("v_act[{j}]"))).collect();
     let p_mic = elements("p_mic");
@@ -138,16 +156,7 @@ fn fmi3_per_tube_arrays_give_the_library_plant() {
     let c = case();
     let f = fmu3();
     assert_eq!(f.enter(), fmi3::OK);
-    assert_eq!(f.set_f64(&[f.vr("Lt")], &[c.all_lt]), fmi3::OK);
-    // One array value reference per quantity, 12 values each.
-    let vrs = [
-        f.vr("tube_heat_gain"),
-        f.vr("tube_Lt"),
-        f.vr("tube_xg"),
-        f.vr("tube_T_ds"),
-    ];
-    let vals: Vec<f64> = [c.heat_gain, c.lt, c.xg, c.t_ds].concat();
-    assert_eq!(f.set_f64(&vrs, &vals), fmi3::OK, "{}", f.rec.dump());
+    set_case3(&f, &c);
     assert_eq!(f.get_f64(&[f.vr("tube_xg")]).unwrap(), c.xg.to_vec());
     assert_eq!(f.exit(), fmi3::OK, "{}", f.rec.dump());
     let (v_act, p_mic) = (f.vr("v_act"), f.vr("p_mic"));
@@ -282,15 +291,7 @@ fn fmi2_modes(c: Option<&Case>) -> (i32, String, [Vec<f64>; 5]) {
     assert_eq!(f.setup(0.0, None), fmi2::OK);
     assert_eq!(f.enter(), fmi2::OK);
     if let Some(c) = c {
-        assert_eq!(f.set_real(&[vr2("Lt")], &[c.all_lt]), fmi2::OK);
-        for (name, vals) in [
-            ("tube_heat_gain", &c.heat_gain),
-            ("tube_Lt", &c.lt),
-            ("tube_xg", &c.xg),
-            ("tube_T_ds", &c.t_ds),
-        ] {
-            assert_eq!(f.set_real(&elements(name), vals), fmi2::OK, "{name}");
-        }
+        set_case2(&f, c);
     }
     assert_eq!(f.exit(), fmi2::OK, "{}", f.rec.dump());
     let n = f.get_integer(&[vr2("eig_count")]).unwrap()[0];
@@ -394,15 +395,7 @@ fn eigenvalues_of_an_asymmetric_rig_are_the_full_matrixs() {
 
     let f3 = fmu3();
     assert_eq!(f3.enter(), fmi3::OK);
-    assert_eq!(f3.set_f64(&[f3.vr("Lt")], &[c.all_lt]), fmi3::OK);
-    let vrs = [
-        f3.vr("tube_heat_gain"),
-        f3.vr("tube_Lt"),
-        f3.vr("tube_xg"),
-        f3.vr("tube_T_ds"),
-    ];
-    let vals: Vec<f64> = [c.heat_gain, c.lt, c.xg, c.t_ds].concat();
-    assert_eq!(f3.set_f64(&vrs, &vals), fmi3::OK);
+    set_case3(&f3, &c);
     assert_eq!(f3.exit(), fmi3::OK, "{}", f3.rec.dump());
     assert_eq!(f3.get_i32(&[f3.vr("eig_count")]).unwrap(), vec![n]);
     assert_eq!(
@@ -430,15 +423,7 @@ fn fmi2_calculated_values_in_initialization_mode_follow_the_parameters() {
     let (want_n, _, [want_freq, ..]) = fmi2_modes(None);
     assert_eq!(nominal, want_freq[..3].to_vec());
     assert_eq!(f.get_integer(&[count]).unwrap(), vec![want_n]);
-    assert_eq!(f.set_real(&[vr2("Lt")], &[c.all_lt]), fmi2::OK);
-    for (name, vals) in [
-        ("tube_heat_gain", &c.heat_gain),
-        ("tube_Lt", &c.lt),
-        ("tube_xg", &c.xg),
-        ("tube_T_ds", &c.t_ds),
-    ] {
-        assert_eq!(f.set_real(&elements(name), vals), fmi2::OK, "{name}");
-    }
+    set_case2(&f, &c);
     let in_init = f.get_real(&freq).unwrap();
     let p_in_init = f.get_real(&p_mic).unwrap();
     assert_ne!(in_init, nominal, "the values follow the parameters");

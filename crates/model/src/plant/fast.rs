@@ -660,6 +660,24 @@ fn feedthrough(
 /// closures of what is left.
 type Partition = (Vec<Vec<usize>>, Vec<(Vec<usize>, Option<usize>)>);
 
+/// The states reachable from `seed` (itself included) along `edges[i]` (i to each listed j).
+fn reachable(seed: &[usize], edges: &[Vec<usize>]) -> Vec<bool> {
+    let mut inside = vec![false; edges.len()];
+    let mut stack = seed.to_vec();
+    for &s in seed {
+        inside[s] = true;
+    }
+    while let Some(i) = stack.pop() {
+        for &j in &edges[i] {
+            if !inside[j] {
+                inside[j] = true;
+                stack.push(j);
+            }
+        }
+    }
+    inside
+}
+
 /// For each pattern output, the unit computing it and its row there.
 type Owners = [(usize, usize); N_POUT];
 
@@ -680,19 +698,7 @@ fn unit_partition(net: &Network, at: &DMatrix<f64>) -> Result<Partition, String>
         }
     }
     let closure = |seed: &[usize]| -> Vec<usize> {
-        let mut inside = vec![false; n];
-        let mut stack: Vec<usize> = seed.to_vec();
-        for &s in seed {
-            inside[s] = true;
-        }
-        while let Some(i) = stack.pop() {
-            for &j in &deps[i] {
-                if !inside[j] {
-                    inside[j] = true;
-                    stack.push(j);
-                }
-            }
-        }
+        let inside = reachable(seed, &deps);
         (0..n).filter(|&i| inside[i]).collect()
     };
     // Tube pattern b: its closure S_b splits into the feeder F_b (states that do not
@@ -709,19 +715,7 @@ fn unit_partition(net: &Network, at: &DMatrix<f64>) -> Result<Partition, String>
         closures.push(s.clone());
         // The states that reach the pattern (itself included): one search backwards along
         // "depends on" from the seed (not a closure per state: quadratic in a coupled unit).
-        let mut reaches = vec![false; n];
-        let mut stack = seed.clone();
-        for &i in &seed {
-            reaches[i] = true;
-        }
-        while let Some(j) = stack.pop() {
-            for &i in &dependents[j] {
-                if !reaches[i] {
-                    reaches[i] = true;
-                    stack.push(i);
-                }
-            }
-        }
+        let reaches = reachable(&seed, &dependents);
         let (r, f): (Vec<usize>, Vec<usize>) = s.iter().partition(|&&i| reaches[i]);
         for &i in &s {
             covered[i] = true;

@@ -89,6 +89,16 @@ fn row(out: &Output) -> Value {
     })
 }
 
+/// The row of a sample that must succeed (its standard error otherwise).
+fn ok_row(out: &Output) -> Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    row(out)
+}
+
 /// Twelve relative deviations, all zero but tube `k`'s (1-based).
 fn at(k: usize, d: f64) -> Value {
     let mut v = vec![0.0; 12];
@@ -227,12 +237,7 @@ fn sample_eigenvalues_are_the_rigs() {
         })),
         &[],
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let r = row(&out);
+    let r = ok_row(&out);
     let mut rig = rijke_model::rig::RigParams::hot();
     rig.tubes[2].heat_gain *= 1.02;
     rig.tubes[6].lt *= 1.0 - 0.004;
@@ -267,12 +272,7 @@ fn nominal_samples_reach_the_known_limit_cycles_and_the_controllers_stabilise_th
             &spec(serde_json::json!({"open_loop_s": 10.0, "closed_loop_s": 2.0, "a0_pa": a0})),
             &[],
         );
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let r = row(&out);
+        let r = ok_row(&out);
         assert_eq!(r["status"], "ok");
         assert_eq!(r["ol_type"], want, "{r}");
         assert_eq!(r["cl_stable"], true, "{r}");

@@ -297,6 +297,19 @@ const MODEL_UNITS: &[UnitDef] = &[
 ];
 
 impl AnnularRijke {
+    /// The plant of the variables' parameters (the one prepared in Initialization Mode if
+    /// they are still its own), its outputs and eigenvalues written into the variables.
+    fn plant_for(&mut self, v: &mut PlantVars) -> Result<Plant, String> {
+        let cfg = config(v);
+        let plant = match self.prepared.take() {
+            Some(p) if *p.config() == cfg => p,
+            _ => Plant::new(cfg)?,
+        };
+        Self::write_outputs(&plant, v);
+        Self::write_modes(&plant.modes_near_unstable()?, v);
+        Ok(plant)
+    }
+
     fn write_modes(modes: &[ModeNear], v: &mut PlantVars) {
         v.eig_count = modes.len() as i32;
         v.eig_labels = modes
@@ -377,11 +390,7 @@ impl CoSimModel for AnnularRijke {
         ctx: &Context,
     ) -> Result<(), String> {
         let t0 = std::time::Instant::now();
-        let cfg = config(v);
-        let plant = match self.prepared.take() {
-            Some(p) if *p.config() == cfg => p,
-            _ => Plant::new(cfg)?,
-        };
+        let plant = self.plant_for(v)?;
         if start_time != 0.0 {
             ctx.log(
                 "logModel",
@@ -396,17 +405,12 @@ impl CoSimModel for AnnularRijke {
                 plant.component_sizes()
             ),
         );
-        Self::write_outputs(&plant, v);
-        Self::write_modes(&plant.modes_near_unstable()?, v);
         self.plant = Some(plant);
         Ok(())
     }
 
     fn initialization_values(&mut self, v: &mut PlantVars, _ctx: &Context) -> Result<(), String> {
-        let plant = Plant::new(config(v))?;
-        Self::write_outputs(&plant, v);
-        Self::write_modes(&plant.modes_near_unstable()?, v);
-        self.prepared = Some(plant);
+        self.prepared = Some(self.plant_for(v)?);
         Ok(())
     }
 

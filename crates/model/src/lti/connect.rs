@@ -2,7 +2,7 @@
 //! (like MATLAB's `connect`) that resolves algebraic loops between direct feedthroughs.
 
 use super::ss::StateSpace;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{ComplexField, DMatrix, DVector, Dyn, Matrix, RawStorage};
 use std::collections::HashMap;
 
 /// `sys2 * sys1`: the outputs of `sys1` drive the inputs of `sys2` in order.
@@ -182,22 +182,32 @@ fn unique_index<'a>(names: &'a [String], what: &str) -> Result<HashMap<&'a str, 
     Ok(map)
 }
 
-/// `x * s` where `s` is sparse: skips the zeros of `s` (network matrices are mostly zero).
-pub fn sparse_right(x: &DMatrix<f64>, s: &DMatrix<f64>) -> DMatrix<f64> {
+/// `x * s` where the real `s` is sparse: skips the zeros of `s` (network matrices are mostly
+/// zero). `x` real or complex (a unit's eigenvectors against its input or coupling matrix).
+pub fn sparse_right<T, S>(x: &DMatrix<T>, s: &Matrix<f64, Dyn, Dyn, S>) -> DMatrix<T>
+where
+    T: ComplexField<RealField = f64>,
+    S: RawStorage<f64, Dyn, Dyn>,
+{
     let mut out = DMatrix::zeros(x.nrows(), s.ncols());
     for col in 0..s.ncols() {
         for row in 0..s.nrows() {
             let v = s[(row, col)];
             if v != 0.0 {
-                out.column_mut(col).axpy(v, &x.column(row), 1.0);
+                out.column_mut(col)
+                    .axpy(T::from_real(v), &x.column(row), T::one());
             }
         }
     }
     out
 }
 
-/// `s * x` where `s` is sparse.
-pub fn sparse_left(s: &DMatrix<f64>, x: &DMatrix<f64>) -> DMatrix<f64> {
+/// `s * x` where the real `s` is sparse.
+pub fn sparse_left<T, S>(s: &Matrix<f64, Dyn, Dyn, S>, x: &DMatrix<T>) -> DMatrix<T>
+where
+    T: ComplexField<RealField = f64>,
+    S: RawStorage<f64, Dyn, Dyn>,
+{
     sparse_right(&x.transpose(), &s.transpose()).transpose()
 }
 

@@ -25,13 +25,13 @@ use super::exact::{speaker_patterns, tube_pattern_columns, Transformed};
 use super::kernel;
 use super::simd::{Isa, Kernel, Ops, Packed, Token};
 use crate::lti::c2d::c2d_zoh;
-use crate::lti::connect::sparse_left;
+use crate::lti::connect::{sparse_left, sparse_right};
 use crate::lti::eig::{condition_1, eigen, eigen_packed, inverse, packed_columns};
 use crate::lti::StateSpace;
 use crate::rig::modal::{act_basis, mic_basis, tube_patterns};
 use crate::rig::network::{self, Network};
 use crate::rig::params::{N_SPEAKERS, N_TUBES};
-use nalgebra::{DMatrix, DVector, Dyn, Matrix};
+use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use serde::Serialize;
 
@@ -225,46 +225,6 @@ impl Modal {
             kernel::set(self.shape, q, j, z.re, im);
         }
     }
-}
-
-/// `x s` for a complex `x` and a sparse real `s` (a unit's input, coupling and output
-/// matrices have few nonzeros; a dense complex product of a coupled unit cost a tenth of its
-/// build).
-fn times_sparse<S>(x: &DMatrix<Complex64>, s: Matrix<f64, Dyn, Dyn, S>) -> DMatrix<Complex64>
-where
-    S: nalgebra::RawStorage<f64, Dyn, Dyn>,
-{
-    let one = Complex64::new(1.0, 0.0);
-    let mut out = DMatrix::zeros(x.nrows(), s.ncols());
-    for col in 0..s.ncols() {
-        for row in 0..s.nrows() {
-            let v = s[(row, col)];
-            if v != 0.0 {
-                out.column_mut(col)
-                    .axpy(Complex64::new(v, 0.0), &x.column(row), one);
-            }
-        }
-    }
-    out
-}
-
-/// `s x` for a sparse real `s` and a complex `x`.
-fn sparse_times<S>(s: Matrix<f64, Dyn, Dyn, S>, x: &DMatrix<Complex64>) -> DMatrix<Complex64>
-where
-    S: nalgebra::RawStorage<f64, Dyn, Dyn>,
-{
-    let mut out = DMatrix::zeros(s.nrows(), x.ncols());
-    for row in 0..s.nrows() {
-        for k in 0..s.ncols() {
-            let v = s[(row, k)];
-            if v != 0.0 {
-                for j in 0..x.ncols() {
-                    out[(row, j)] += x[(k, j)] * v;
-                }
-            }
-        }
-    }
-    out
 }
 
 /// The feeder term of a modal unit's outputs from its feeder among the units `before` it
@@ -977,14 +937,14 @@ impl FastPropagator {
                 .map(|l| if l.im == 0.0 { 1.0 } else { 2.0 })
                 .collect();
             let nf = span.len() - nr;
-            let mut vinv_b = times_sparse(&vinv, b.rows(0, nr));
-            let cv = sparse_times(c.columns(0, nr), &v);
+            let mut vinv_b = sparse_right(&vinv, &b.rows(0, nr));
+            let cv = sparse_left(&c.columns(0, nr), &v);
             let mut feed = None;
             if let Some(fu) = feeder {
                 // Sylvester: q = V^-1 x_R - Y~ x_F decouples R from F when
                 // Y~_j (lambda_j I - A_FF) = -(V^-1 A_RF)_j.
                 let aff = cplx(a.view((nr, nr), (nf, nf)).into_owned());
-                let rhs = times_sparse(&vinv, a.view((0, nr), (nr, nf)));
+                let rhs = sparse_right(&vinv, &a.view((0, nr), (nr, nf)));
                 let mut ytil = DMatrix::zeros(m, nf);
                 for j in 0..m {
                     let mt = (DMatrix::identity(nf, nf) * lam[j] - &aff).transpose();
@@ -992,7 +952,7 @@ impl FastPropagator {
                     let y = mt.lu().solve(&r)?;
                     ytil.row_mut(j).copy_from(&y.transpose());
                 }
-                vinv_b -= times_sparse(&ytil, b.rows(nr, nf));
+                vinv_b -= sparse_right(&ytil, &b.rows(nr, nf));
                 let rows_f = nf.div_ceil(simd.isa().lanes()) * simd.isa().lanes();
                 let mut c_feed = Packed::zeros(outputs.len() * rows_f);
                 for o in 0..outputs.len() {

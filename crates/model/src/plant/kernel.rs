@@ -480,7 +480,8 @@ const MAX_GENERIC_OUT: usize = 32;
 /// noise and 12 excess patterns).
 pub(crate) const MAX_GENERIC_IN: usize = 32;
 
-/// Any number of inputs (up to [`MAX_GENERIC_IN`]) and outputs: the same expressions, in loops of run-time length.
+/// Any number of inputs (up to [`MAX_GENERIC_IN`]) and outputs: the same expressions, in
+/// loops of run-time length.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn step_generic<O: Ops>(

@@ -1,8 +1,9 @@
 //! Interconnection of state-space systems: series, append, and a named-signal network
 //! (like MATLAB's `connect`) that resolves algebraic loops between direct feedthroughs.
 
+use super::sparse::{sparse_left, sparse_right};
 use super::ss::StateSpace;
-use nalgebra::{ComplexField, DMatrix, DVector, Dyn, Matrix, RawStorage};
+use nalgebra::{DMatrix, DVector};
 use std::collections::HashMap;
 
 /// `sys2 * sys1`: the outputs of `sys1` drive the inputs of `sys2` in order.
@@ -146,7 +147,9 @@ pub fn connect(
     let ec = sparse_right(&e, &all.c);
     let edn = &e * (&all.d * &nmat);
 
-    let a = &all.a + sparse_left(&all.b, &k);
+    // P + A rounds as A + P; P's buffer is reused (the network matrices are large).
+    let mut a = sparse_left(&all.b, &k);
+    a += &all.a;
     let b = sparse_left(&all.b, &l);
 
     let mut c = DMatrix::zeros(outputs.len(), n);
@@ -180,35 +183,6 @@ fn unique_index<'a>(names: &'a [String], what: &str) -> Result<HashMap<&'a str, 
         }
     }
     Ok(map)
-}
-
-/// `x * s` where the real `s` is sparse: skips the zeros of `s` (network matrices are mostly
-/// zero). `x` real or complex (a unit's eigenvectors against its input or coupling matrix).
-pub fn sparse_right<T, S>(x: &DMatrix<T>, s: &Matrix<f64, Dyn, Dyn, S>) -> DMatrix<T>
-where
-    T: ComplexField<RealField = f64>,
-    S: RawStorage<f64, Dyn, Dyn>,
-{
-    let mut out = DMatrix::zeros(x.nrows(), s.ncols());
-    for col in 0..s.ncols() {
-        for row in 0..s.nrows() {
-            let v = s[(row, col)];
-            if v != 0.0 {
-                out.column_mut(col)
-                    .axpy(T::from_real(v), &x.column(row), T::one());
-            }
-        }
-    }
-    out
-}
-
-/// `s * x` where the real `s` is sparse.
-pub fn sparse_left<T, S>(s: &Matrix<f64, Dyn, Dyn, S>, x: &DMatrix<T>) -> DMatrix<T>
-where
-    T: ComplexField<RealField = f64>,
-    S: RawStorage<f64, Dyn, Dyn>,
-{
-    sparse_right(&x.transpose(), &s.transpose()).transpose()
 }
 
 /// Output of a system for a constant input at steady state: `y = (D - C A^-1 B) u`.

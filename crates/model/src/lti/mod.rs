@@ -10,6 +10,7 @@ pub mod lyap;
 pub mod minreal;
 pub mod pade;
 pub mod riccati;
+pub mod sparse;
 pub mod ss;
 
 pub use ss::StateSpace;

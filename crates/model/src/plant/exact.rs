@@ -6,7 +6,7 @@
 //! still exact, only slower.
 
 use super::super::lti::c2d::c2d_zoh;
-use crate::lti::connect::{sparse_left, sparse_right};
+use crate::lti::sparse::{congruence, left_product, right_product, Sparse};
 use crate::lti::StateSpace;
 use crate::rig::modal::{act_basis, mic_basis, tube_patterns, Azimuthal};
 use crate::rig::network::Network;
@@ -79,11 +79,15 @@ impl Transformed {
     pub fn of(net: &Network) -> Transformed {
         let ss = &net.ss;
         let t = symmetry_basis(net);
-        let tt = t.transpose();
+        let (cols, rows) = {
+            let c = Sparse::columns(&t);
+            let r = c.transposed();
+            (c, r)
+        };
         Transformed {
-            at: sparse_left(&tt, &sparse_right(&ss.a, &t)),
-            bt: sparse_left(&tt, &ss.b),
-            ct: sparse_right(&ss.c, &t),
+            at: congruence(&ss.a, &cols, &rows),
+            bt: left_product(&rows, &ss.b),
+            ct: right_product(&ss.c, &cols),
             t,
         }
     }

@@ -1,0 +1,272 @@
+//! Products with sparse matrices held in dense storage (the network's and the symmetry
+//! basis's: a fifth and a hundredth of their entries are nonzero).
+//!
+//! Each entry of a product sums its terms in ascending order of the inner index, as the
+//! dense product column by column (`axpy` per column) does, and rounds each term as `axpy`
+//! does; the skipped terms are exact zeros. So these products give the dense products'
+//! bits, in time proportional to the nonzero terms and without transposed copies.
+
+use nalgebra::{ComplexField, DMatrix, Dyn, Matrix, RawStorage};
+
+/// The nonzeros of a matrix by column (or, [`Sparse::transposed`], by row): per line,
+/// (index, value) with the index ascending.
+#[derive(Clone, Debug)]
+pub struct Sparse<T> {
+    /// Rows (columns of a transposed one) and lines.
+    len: usize,
+    start: Vec<usize>,
+    at: Vec<(usize, T)>,
+}
+
+/// Entries scanned at a time: their nonzero mask is one vector comparison.
+const BLOCK: usize = 8;
+
+impl<T: ComplexField<RealField = f64>> Sparse<T> {
+    /// The nonzeros of `m` by column, in one pass down its storage. A block of entries is
+    /// tested at once and only its nonzeros visited: a network matrix's zeros fall in no
+    /// pattern a per-entry branch could predict.
+    pub fn columns<S: RawStorage<T, Dyn, Dyn>>(m: &Matrix<T, Dyn, Dyn, S>) -> Self {
+        let (rows, cols) = m.shape();
+        let mut start = Vec::with_capacity(cols + 1);
+        let mut at = Vec::new();
+        start.push(0);
+        for j in 0..cols {
+            let col = m.column(j);
+            let mut i0 = 0;
+            while i0 < rows {
+                let n = (rows - i0).min(BLOCK);
+                let mut mask = 0u32;
+                for k in 0..n {
+                    mask |= u32::from(!col[i0 + k].is_zero()) << k;
+                }
+                while mask != 0 {
+                    let k = mask.trailing_zeros() as usize;
+                    at.push((i0 + k, col[i0 + k].clone()));
+                    mask &= mask - 1;
+                }
+                i0 += n;
+            }
+            start.push(at.len());
+        }
+        Sparse {
+            len: rows,
+            start,
+            at,
+        }
+    }
+
+    /// The same nonzeros by row: the transpose's columns.
+    pub fn transposed(&self) -> Self {
+        let rows = self.len;
+        let mut start = vec![0; rows + 1];
+        for &(i, _) in &self.at {
+            start[i + 1] += 1;
+        }
+        for l in 0..rows {
+            start[l + 1] += start[l];
+        }
+        let mut next = start[..rows].to_vec();
+        let mut at = vec![(0, T::zero()); self.at.len()];
+        for j in 0..self.lines() {
+            for (i, v) in self.line(j) {
+                at[next[*i]] = (j, v.clone());
+                next[*i] += 1;
+            }
+        }
+        Sparse {
+            len: self.lines(),
+            start,
+            at,
+        }
+    }
+
+    fn lines(&self) -> usize {
+        self.start.len() - 1
+    }
+
+    fn line(&self, l: usize) -> &[(usize, T)] {
+        &self.at[self.start[l]..self.start[l + 1]]
+    }
+
+    /// Nonzeros.
+    pub fn nnz(&self) -> usize {
+        self.at.len()
+    }
+}
+
+/// `o += v x` as `axpy` adds a scaled column (the same rounding).
+#[inline(always)]
+fn add_scaled<T: ComplexField<RealField = f64>>(o: &mut T, v: f64, x: &T) {
+    *o = T::from_real(v) * x.clone() + o.clone();
+}
+
+/// `x * s` for a real sparse `s` (by its columns); `x` real or complex, dense or sparse.
+pub fn right_product<T: ComplexField<RealField = f64>>(
+    x: &DMatrix<T>,
+    s: &Sparse<f64>,
+) -> DMatrix<T> {
+    assert_eq!(x.ncols(), s.len, "x * s: dimension mismatch");
+    let mut out = DMatrix::zeros(x.nrows(), s.lines());
+    // A sparse x by its nonzeros, a dense one (eigenvectors) by whole columns.
+    let xs = Sparse::columns(x);
+    let xs = (3 * xs.nnz() < x.len()).then_some(xs);
+    for j in 0..s.lines() {
+        let mut oc = out.column_mut(j);
+        for &(r, v) in s.line(j) {
+            match &xs {
+                Some(xs) => {
+                    for (i, xv) in xs.line(r) {
+                        add_scaled(&mut oc[*i], v, xv);
+                    }
+                }
+                None => oc.axpy(T::from_real(v), &x.column(r), T::one()),
+            }
+        }
+    }
+    out
+}
+
+/// `s * x` for a real sparse `s` (by its columns).
+pub fn left_product<T: ComplexField<RealField = f64>>(
+    s: &Sparse<f64>,
+    x: &DMatrix<T>,
+) -> DMatrix<T> {
+    assert_eq!(s.lines(), x.nrows(), "s * x: dimension mismatch");
+    let nnz = x.iter().filter(|v| !v.is_zero()).count();
+    if 3 * nnz >= x.len() {
+        // A dense x (eigenvectors): as (x^T s^T)^T, whose terms are whole contiguous
+        // columns of x^T (vectorised), in the same order.
+        return right_product(&x.transpose(), &s.transposed()).transpose();
+    }
+    let mut out = DMatrix::zeros(s.len, x.ncols());
+    for j in 0..x.ncols() {
+        left_column(s, x.column(j).iter(), out.column_mut(j).as_mut_slice());
+    }
+    out
+}
+
+/// `out = s x` for one column `x` (`out` zero on entry).
+fn left_column<'a, T: ComplexField<RealField = f64>>(
+    s: &Sparse<f64>,
+    x: impl Iterator<Item = &'a T>,
+    out: &mut [T],
+) {
+    for (r, xv) in x.enumerate() {
+        if !xv.is_zero() {
+            for &(i, v) in s.line(r) {
+                add_scaled(&mut out[i], v, xv);
+            }
+        }
+    }
+}
+
+/// `x * s` for a real sparse `s` in dense storage.
+pub fn sparse_right<T, S>(x: &DMatrix<T>, s: &Matrix<f64, Dyn, Dyn, S>) -> DMatrix<T>
+where
+    T: ComplexField<RealField = f64>,
+    S: RawStorage<f64, Dyn, Dyn>,
+{
+    right_product(x, &Sparse::columns(s))
+}
+
+/// `s * x` for a real sparse `s` in dense storage.
+pub fn sparse_left<T, S>(s: &Matrix<f64, Dyn, Dyn, S>, x: &DMatrix<T>) -> DMatrix<T>
+where
+    T: ComplexField<RealField = f64>,
+    S: RawStorage<f64, Dyn, Dyn>,
+{
+    left_product(&Sparse::columns(s), x)
+}
+
+/// `t^T a t` for a real sparse `a` and `t` (`t` by its columns and rows), a column at a time
+/// (`a t` is dense: it is never stored whole). The same bits as
+/// `sparse_left(t^T, sparse_right(a, t))`.
+pub fn congruence(a: &DMatrix<f64>, t: &Sparse<f64>, t_rows: &Sparse<f64>) -> DMatrix<f64> {
+    assert_eq!(a.ncols(), t.len, "a * t: dimension mismatch");
+    assert_eq!(a.nrows(), t.len, "t^T * a: dimension mismatch");
+    let a_cols = Sparse::columns(a);
+    let mut out = DMatrix::zeros(t.lines(), t.lines());
+    let mut at_j = vec![0.0; a.nrows()];
+    for j in 0..t.lines() {
+        at_j.fill(0.0);
+        for &(r, v) in t.line(j) {
+            for (i, x) in a_cols.line(r) {
+                add_scaled(&mut at_j[*i], v, x);
+            }
+        }
+        left_column(t_rows, at_j.iter(), out.column_mut(j).as_mut_slice());
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_complex::Complex64;
+
+    /// A matrix with about a third of its entries nonzero, deterministic.
+    fn sparse_matrix(r: usize, c: usize, seed: u64) -> DMatrix<f64> {
+        let mut s = seed;
+        DMatrix::from_fn(r, c, |_, _| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let u = (s >> 11) as f64 / (1u64 << 53) as f64;
+            if u < 0.35 {
+                2.0 * u - 0.3
+            } else {
+                0.0
+            }
+        })
+    }
+
+    /// The dense products by columns, `axpy` per term: the order the sparse ones keep.
+    fn dense_right<T: ComplexField<RealField = f64>>(
+        x: &DMatrix<T>,
+        s: &DMatrix<f64>,
+    ) -> DMatrix<T> {
+        let mut out = DMatrix::zeros(x.nrows(), s.ncols());
+        for j in 0..s.ncols() {
+            for r in 0..s.nrows() {
+                out.column_mut(j)
+                    .axpy(T::from_real(s[(r, j)]), &x.column(r), T::one());
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn products_have_the_dense_products_bits() {
+        let s = sparse_matrix(37, 29, 1);
+        let x = sparse_matrix(23, 37, 2);
+        let dense_x = x.map(|v| v + 0.5);
+        let y = sparse_matrix(29, 41, 3);
+        assert_eq!(sparse_right(&x, &s), dense_right(&x, &s));
+        assert_eq!(sparse_right(&dense_x, &s), dense_right(&dense_x, &s));
+        // s * y as (y^T s^T)^T, the dense order.
+        let sy = dense_right(&y.transpose(), &s.transpose()).transpose();
+        assert_eq!(sparse_left(&s, &y), sy);
+        let c = sparse_matrix(23, 37, 4).map(|v| Complex64::new(v, 0.5 * v));
+        assert_eq!(sparse_right(&c, &s), dense_right(&c, &s));
+        let t = sparse_matrix(37, 37, 5);
+        let a = sparse_matrix(37, 37, 6);
+        let ts = Sparse::columns(&t);
+        let reference = dense_right(&dense_right(&a, &t).transpose(), &t).transpose();
+        assert_eq!(congruence(&a, &ts, &ts.transposed()), reference);
+    }
+
+    #[test]
+    fn transposed_lists_the_rows() {
+        let s = sparse_matrix(13, 7, 7);
+        let sc = Sparse::columns(&s);
+        let sr = sc.transposed();
+        assert_eq!(sc.nnz(), s.iter().filter(|v| **v != 0.0).count());
+        for i in 0..13 {
+            let row: Vec<(usize, f64)> = (0..7)
+                .filter(|&j| s[(i, j)] != 0.0)
+                .map(|j| (j, s[(i, j)]))
+                .collect();
+            assert_eq!(sr.line(i), &row[..]);
+        }
+    }
+}

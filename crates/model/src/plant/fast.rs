@@ -644,13 +644,15 @@ type Owners = [(usize, usize); N_POUT];
 fn unit_partition(net: &Network, at: &DMatrix<f64>) -> Result<Partition, String> {
     let n = at.nrows();
     let amax = at.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let deps: Vec<Vec<usize>> = (0..n)
-        .map(|i| {
-            (0..n)
-                .filter(|&j| j != i && at[(i, j)].abs() > COUPLING_TOL * amax)
-                .collect()
-        })
-        .collect();
+    // Down the columns (the storage order): each row's list still ascends.
+    let mut deps: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for j in 0..n {
+        for (i, v) in at.column(j).iter().enumerate() {
+            if i != j && v.abs() > COUPLING_TOL * amax {
+                deps[i].push(j);
+            }
+        }
+    }
     let mut dependents: Vec<Vec<usize>> = vec![Vec::new(); n];
     for (i, d) in deps.iter().enumerate() {
         for &j in d {
@@ -809,7 +811,7 @@ impl FastPropagator {
             if let Some(f) = fi {
                 s.extend(&feeder_states[f]);
             }
-            let a = at.select_rows(&s).select_columns(&s);
+            let a = DMatrix::from_fn(s.len(), s.len(), |i, j| at[(s[i], s[j])]);
             let bs = b_pat.select_rows(&s);
             let inputs: Vec<usize> = (0..N_PIN)
                 .filter(|&j| bs.column(j).iter().any(|v| v.abs() > COUPLING_TOL * bmax))

@@ -94,6 +94,11 @@ impl<T: ComplexField<RealField = f64>> Sparse<T> {
     }
 }
 
+/// The nonzero entries of `x` (counted without a branch per entry).
+fn nonzeros<T: ComplexField<RealField = f64>>(x: &DMatrix<T>) -> usize {
+    x.iter().map(|v| usize::from(!v.is_zero())).sum()
+}
+
 /// `o += v x` as `axpy` adds a scaled column (the same rounding).
 #[inline(always)]
 fn add_scaled<T: ComplexField<RealField = f64>>(o: &mut T, v: f64, x: &T) {
@@ -108,8 +113,7 @@ pub fn right_product<T: ComplexField<RealField = f64>>(
     assert_eq!(x.ncols(), s.len, "x * s: dimension mismatch");
     let mut out = DMatrix::zeros(x.nrows(), s.lines());
     // A sparse x by its nonzeros, a dense one (eigenvectors) by whole columns.
-    let xs = Sparse::columns(x);
-    let xs = (3 * xs.nnz() < x.len()).then_some(xs);
+    let xs = (3 * nonzeros(x) < x.len()).then(|| Sparse::columns(x));
     for j in 0..s.lines() {
         let mut oc = out.column_mut(j);
         for &(r, v) in s.line(j) {
@@ -132,8 +136,7 @@ pub fn left_product<T: ComplexField<RealField = f64>>(
     x: &DMatrix<T>,
 ) -> DMatrix<T> {
     assert_eq!(s.lines(), x.nrows(), "s * x: dimension mismatch");
-    let nnz = x.iter().filter(|v| !v.is_zero()).count();
-    if 3 * nnz >= x.len() {
+    if 3 * nonzeros(x) >= x.len() {
         // A dense x (eigenvectors): as (x^T s^T)^T, whose terms are whole contiguous
         // columns of x^T (vectorised), in the same order.
         return right_product(&x.transpose(), &s.transposed()).transpose();
@@ -206,14 +209,18 @@ mod tests {
 
     /// A matrix with about a third of its entries nonzero, deterministic.
     fn sparse_matrix(r: usize, c: usize, seed: u64) -> DMatrix<f64> {
+        with_density(r, c, seed, 0.35)
+    }
+
+    fn with_density(r: usize, c: usize, seed: u64, density: f64) -> DMatrix<f64> {
         let mut s = seed;
         DMatrix::from_fn(r, c, |_, _| {
             s = s
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
             let u = (s >> 11) as f64 / (1u64 << 53) as f64;
-            if u < 0.35 {
-                2.0 * u - 0.3
+            if u < density {
+                2.0 * u / density - 0.9
             } else {
                 0.0
             }
@@ -244,6 +251,10 @@ mod tests {
         assert_eq!(sparse_right(&x, &s), dense_right(&x, &s));
         assert_eq!(sparse_right(&dense_x, &s), dense_right(&dense_x, &s));
         // s * y as (y^T s^T)^T, the dense order.
+        let sy = dense_right(&y.transpose(), &s.transpose()).transpose();
+        assert_eq!(sparse_left(&s, &y), sy);
+        // A sparse y takes the other path (its nonzeros scattered column by column).
+        let y = with_density(29, 41, 8, 0.1);
         let sy = dense_right(&y.transpose(), &s.transpose()).transpose();
         assert_eq!(sparse_left(&s, &y), sy);
         let c = sparse_matrix(23, 37, 4).map(|v| Complex64::new(v, 0.5 * v));

@@ -169,13 +169,7 @@ impl Modal {
             r += pn;
             c += pm;
         }
-        let lanes = parts[0].shape.lanes;
-        let shape = kernel::Shape {
-            modes: m,
-            inputs: 0,
-            outputs: 0,
-            lanes,
-        };
+        let shape = kernel::Shape::with_lanes(m, 0, 0, parts[0].shape.lanes);
         Modal {
             lam: parts.iter().flat_map(|p| p.lam.clone()).collect(),
             v,
@@ -1221,9 +1215,13 @@ impl FastPropagator {
             k: usize,
         }
         impl Kernel for Run<'_> {
-            type Output = ();
+            /// Whether the states that reach no output stayed finite.
+            type Output = bool;
             #[inline(always)]
-            fn run<O: Ops>(self, o: O) {
+            fn run<O: Ops>(self, o: O) -> bool {
+                // `x * 0` summed in the lanes: zero while every value is finite, NaN after
+                // an infinite or NaN one (a vector operation per vector of state).
+                let mut nan = o.splat(0.0);
                 for i in 0..self.units.len() {
                     let (before, rest) = self.units.split_at_mut(i);
                     let unit = &mut rest[0];
@@ -1233,26 +1231,34 @@ impl FastPropagator {
                     match &mut unit.kind {
                         Kind::Modal(m) => {
                             let y = &mut self.y_unit[..m.shape.outputs];
+                            let q = m.q_mut(self.q);
                             kernel::step_with(
                                 o,
                                 m.shape,
                                 m.coef(self.coef),
                                 &unit.u,
                                 m.q(self.q0),
-                                m.q_mut(self.q),
+                                q,
                                 feed_of(m.feed.as_ref(), before),
                                 y,
                             );
                             for r in 0..unit.outputs.len() {
                                 self.y_pat[unit.outputs[r]] = y[r];
                             }
+                            if unit.outputs.is_empty() {
+                                nan = kernel::add_times_zero(o, q, nan);
+                            }
                         }
-                        Kind::Dense(d) => d.step_with(o, &unit.u, self.k),
+                        Kind::Dense(d) => {
+                            d.step_with(o, &unit.u, self.k);
+                            nan = kernel::add_times_zero(o, d.x.as_slice(), nan);
+                        }
                     }
                 }
+                o.sum(nan) == 0.0
             }
         }
-        self.simd.run(Run {
+        let rest_finite = self.simd.run(Run {
             units: &mut self.units,
             u_pat: &self.u_pat,
             coef: self.steps[k].1.as_slice(),
@@ -1265,12 +1271,8 @@ impl FastPropagator {
         self.dense_outputs();
         self.undoable = true;
         self.prepared = None;
-        let q = self.q.as_slice();
-        self.y_pat.iter().all(|v| v.is_finite())
-            && self.units.iter().all(|u| match &u.kind {
-                Kind::Modal(m) => !u.outputs.is_empty() || kernel::is_finite(m.q(q)),
-                Kind::Dense(d) => kernel::is_finite(d.x.as_slice()),
-            })
+        // A non-finite mode makes every output sum it enters non-finite.
+        rest_finite && self.y_pat.iter().all(|v| v.is_finite())
     }
 
     /// Undoes the last [`step`](Self::step) (O(1): back to the previous buffers). Returns

@@ -43,19 +43,26 @@ pub struct Shape {
     pub outputs: usize,
     /// Modes per chunk (the instruction set's lanes).
     pub lanes: usize,
+    /// Chunks (kept: the step slices every unit's buffers by it, and a division per unit
+    /// and step showed in its instruction count).
+    chunks: usize,
 }
 
 impl Shape {
     pub fn new(modes: usize, inputs: usize, outputs: usize, isa: Isa) -> Shape {
+        Shape::with_lanes(modes, inputs, outputs, isa.lanes())
+    }
+    pub fn with_lanes(modes: usize, inputs: usize, outputs: usize, lanes: usize) -> Shape {
         Shape {
             modes,
             inputs,
             outputs,
-            lanes: isa.lanes(),
+            lanes,
+            chunks: modes.div_ceil(lanes),
         }
     }
     pub fn chunks(&self) -> usize {
-        self.modes.div_ceil(self.lanes)
+        self.chunks
     }
     /// Coefficient vectors per chunk.
     pub fn stride(&self) -> usize {
@@ -140,6 +147,18 @@ pub fn set(shape: Shape, q: &mut [f64], j: usize, re: f64, im: f64) {
 /// vectorises).
 pub fn is_finite(x: &[f64]) -> bool {
     x.iter().fold(true, |ok, v| ok & v.is_finite())
+}
+
+/// `acc + x * 0` in the lanes over the packed `x`: stays zero while every value of `x` is
+/// finite and turns NaN at an infinite or NaN one (a finiteness check without a branch per
+/// value).
+#[inline(always)]
+pub(crate) fn add_times_zero<O: Ops>(o: O, x: &[f64], mut acc: O::V) -> O::V {
+    let zero = o.splat(0.0);
+    for &v in O::vectors(x) {
+        acc = o.mul_add(v, zero, acc);
+    }
+    acc
 }
 
 /// The contribution of a feeding dense subsystem to a block's outputs: its state `x`
@@ -242,6 +261,16 @@ pub(crate) fn combine_with<O: Ops>(o: O, cols: &[f64], w: &[f64], w2: &[f64], ou
     let rows = out.len() / O::LANES;
     let cols = O::vectors(cols);
     let out = O::vectors_mut(out);
+    if (1..=4).contains(&rows) && w.len() + w2.len() <= SMALL_WEIGHTS {
+        // One block (the speaker units, the pattern transforms): each column a whole array.
+        match rows {
+            1 => combine_small::<O, 1>(o, cols, w, w2, out),
+            2 => combine_small::<O, 2>(o, cols, w, w2, out),
+            3 => combine_small::<O, 3>(o, cols, w, w2, out),
+            _ => combine_small::<O, 4>(o, cols, w, w2, out),
+        }
+        return;
+    }
     // Blocks of up to four vectors, their sums in registers.
     let mut r0 = 0;
     while r0 < rows {
@@ -254,6 +283,44 @@ pub(crate) fn combine_with<O: Ops>(o: O, cols: &[f64], w: &[f64], w2: &[f64], ou
             _ => combine_block::<O, 4>(o, cols, rows, r0, w, w2, z),
         }
         r0 += n;
+    }
+}
+
+/// Most weights of a combination by [`combine_small`].
+const SMALL_WEIGHTS: usize = 32;
+
+/// A combination of `R` vectors per column (the whole of `out`): the same sums as
+/// [`combine_block`], with the weights copied into one array and the columns as arrays (no
+/// branch or bounds check per column).
+#[inline(always)]
+fn combine_small<O: Ops, const R: usize>(
+    o: O,
+    cols: &[O::V],
+    w: &[f64],
+    w2: &[f64],
+    out: &mut [O::V],
+) {
+    let nw = w.len() + w2.len();
+    let mut weights = [0.0; SMALL_WEIGHTS];
+    weights[..w.len()].copy_from_slice(w);
+    weights[w.len()..nw].copy_from_slice(w2);
+    let cols = &cols.as_chunks::<R>().0[..nw];
+    let out: &mut [O::V; R] = out.try_into().expect("one block");
+    let (mut even, mut odd) = ([o.splat(0.0); R], [o.splat(0.0); R]);
+    for (pair, ws) in cols.chunks(2).zip(weights[..nw].chunks(2)) {
+        let wj = o.splat(ws[0]);
+        for r in 0..R {
+            even[r] = o.mul_add(pair[0][r], wj, even[r]);
+        }
+        if let (Some(col), Some(&wv)) = (pair.get(1), ws.get(1)) {
+            let wj = o.splat(wv);
+            for r in 0..R {
+                odd[r] = o.mul_add(col[r], wj, odd[r]);
+            }
+        }
+    }
+    for r in 0..R {
+        out[r] = o.add(even[r], odd[r]);
     }
 }
 
@@ -440,12 +507,17 @@ fn step_fixed<O: Ops, const NI: usize, const NO: usize, const S: usize, const MA
 ) {
     debug_assert_eq!(S, 2 + 2 * NI + 2 * NO);
     let mut acc = [o.splat(0.0); NO];
-    // Index loops (iterator adapters are not always inlined in the propagator's large pass).
-    let chunks = q.len() / 2;
-    let (coef, q0) = (&coef[..chunks * S], &q0[..chunks * 2]);
+    // Index loops (iterator adapters are not always inlined in the propagator's large pass)
+    // over arrays of one chunk each, all of the same length: no bounds check in the loop.
+    let (q, _) = q.as_chunks_mut::<2>();
+    let chunks = q.len();
+    let (coef, q0) = (
+        &coef.as_chunks::<S>().0[..chunks],
+        &q0.as_chunks::<2>().0[..chunks],
+    );
     for c in 0..chunks {
-        let k = &coef[c * S..c * S + S];
-        let (xr, xi) = (q0[2 * c], q0[2 * c + 1]);
+        let k = &coef[c];
+        let (xr, xi) = (q0[c][0], q0[c][1]);
         let (mr, mi) = (k[0], k[1]);
         let mut nr = o.neg_mul_add(mi, xi, o.mul(mr, xr));
         let mut ni = o.mul_add(mr, xi, o.mul(mi, xr));
@@ -455,8 +527,7 @@ fn step_fixed<O: Ops, const NI: usize, const NO: usize, const S: usize, const MA
                 ni = o.mul_add(k[3 + 2 * i], u[i], ni);
             }
         }
-        q[2 * c] = nr;
-        q[2 * c + 1] = ni;
+        q[c] = [nr, ni];
         // An index loop: the iterator form was left out of line in the large pass.
         #[allow(clippy::needless_range_loop)]
         for r in 0..NO {

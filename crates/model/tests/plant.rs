@@ -687,3 +687,42 @@ fn old_configurations_without_propagation_still_load() {
     let mut refp = Plant::new(reference(&PlantConfig::default())).unwrap();
     assert!(refp.restore(&fast.state()).is_err());
 }
+
+/// The step reports a non-finite state whichever unit holds it: an infinity planted in one
+/// unit at a time (the units that reach no output among them: the speaker units and the
+/// unobservable sin 6 annulus unit, which the step checks directly), on every instruction set.
+#[test]
+fn a_non_finite_state_is_found_in_every_unit() {
+    use rijke_model::plant::fast::FastPropagator;
+    let rig = RigParams::hot();
+    let net = rijke_model::rig::network::build(&rig, rig.speakers.gain).unwrap();
+    for isa in Isa::available() {
+        let mut f = FastPropagator::with_isa(&net, H, isa).unwrap();
+        let units = f.unit_info();
+        assert!(
+            units.iter().any(|u| u.outputs == 0 && !u.dense),
+            "a modal unit without outputs"
+        );
+        assert!(units.iter().any(|u| u.dense), "dense units");
+        let len = f.state_len();
+        let mut off = 0;
+        for (k, u) in units.iter().enumerate() {
+            let entries = if u.dense {
+                u.states
+            } else {
+                2 * (u.real_modes + u.complex_pairs)
+            };
+            let mut s = vec![0.0; len];
+            s[off] = f64::INFINITY;
+            f.set_state(&s).unwrap();
+            assert!(
+                !f.step(H),
+                "{isa:?}: infinity in unit {k} ({u:?}) not reported"
+            );
+            f.set_state(&vec![0.0; len]).unwrap();
+            assert!(f.step(H), "{isa:?}: a zero state reported non-finite");
+            off += entries;
+        }
+        assert_eq!(off, len);
+    }
+}

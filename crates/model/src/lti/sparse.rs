@@ -87,11 +87,6 @@ impl<T: ComplexField<RealField = f64>> Sparse<T> {
     fn line(&self, l: usize) -> &[(usize, T)] {
         &self.at[self.start[l]..self.start[l + 1]]
     }
-
-    /// Nonzeros.
-    pub fn nnz(&self) -> usize {
-        self.at.len()
-    }
 }
 
 /// The nonzero entries of `x` (counted without a branch per entry).
@@ -271,7 +266,7 @@ mod tests {
         let s = sparse_matrix(13, 7, 7);
         let sc = Sparse::columns(&s);
         let sr = sc.transposed();
-        assert_eq!(sc.nnz(), s.iter().filter(|v| **v != 0.0).count());
+        assert_eq!(sc.at.len(), s.iter().filter(|v| **v != 0.0).count());
         for i in 0..13 {
             let row: Vec<(usize, f64)> = (0..7)
                 .filter(|&j| s[(i, j)] != 0.0)

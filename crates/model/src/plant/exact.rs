@@ -79,11 +79,8 @@ impl Transformed {
     pub fn of(net: &Network) -> Transformed {
         let ss = &net.ss;
         let t = symmetry_basis(net);
-        let (cols, rows) = {
-            let c = Sparse::columns(&t);
-            let r = c.transposed();
-            (c, r)
-        };
+        let cols = Sparse::columns(&t);
+        let rows = cols.transposed();
         Transformed {
             at: congruence(&ss.a, &cols, &rows),
             bt: left_product(&rows, &ss.b),

@@ -161,13 +161,14 @@ fn saturated_regime_converges_with_finer_internal_steps() {
 
 /// On every instruction set: a plant restored from a snapshot (through JSON) continues bit
 /// for bit like the uninterrupted one, outputs and state (the outputs recomputed after the
-/// restore equal the step's sums).
+/// restore equal the step's sums). An odd number of steps before the snapshot: the
+/// continued plant then passes over its units in the other direction than the fresh one.
 #[test]
 fn state_restore_continues_bit_identically() {
     for isa in Isa::available() {
         let mut a = Plant::with_isa(PlantConfig::default(), isa).unwrap();
         assert_eq!(a.isa(), Some(isa));
-        for _ in 0..2000 {
+        for _ in 0..2001 {
             a.step(&[0.1, -0.2, 0.0, 0.3, 0.0, 0.05], H).unwrap();
         }
         let snap = a.state();

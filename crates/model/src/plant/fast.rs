@@ -482,6 +482,11 @@ pub struct FastPropagator {
     owner: [(usize, usize); N_POUT],
     /// Whether the previous buffers hold the state before the last step.
     undoable: bool,
+    /// Units before this index include every feeder; the step passes over them first, then
+    /// over the rest in alternating directions (see [`step`](Self::step)).
+    fed_from: usize,
+    /// Whether the next step passes over the units after `fed_from` backwards.
+    backwards: bool,
     /// The instruction set of the kernels.
     simd: Token,
     /// Whether `u_us` has feedthrough from the voltages.
@@ -746,6 +751,14 @@ impl FastPropagator {
                 pat_cols.as_mut_slice()[b * rows + k] = e_tube[k][b];
             }
         }
+        let fed_from = units
+            .iter()
+            .filter_map(|u| match &u.kind {
+                Kind::Modal(m) => m.feed.as_ref().map(|f| f.unit + 1),
+                Kind::Dense(_) => None,
+            })
+            .max()
+            .unwrap_or(0);
         let u_us_reads_v = feed[POUT_U..]
             .iter()
             .any(|f| f.iter().any(|&(i, _)| (PIN_V..PIN_N).contains(&i)));
@@ -767,6 +780,8 @@ impl FastPropagator {
             feed,
             owner,
             undoable: false,
+            fed_from,
+            backwards: false,
             simd,
             u_us_reads_v,
             prepared: None,
@@ -1203,7 +1218,11 @@ impl FastPropagator {
         std::mem::swap(&mut self.q, &mut self.q_prev);
         self.y_prev = self.y_pat;
         // Every unit in one pass over one stream of coefficients, in one SIMD context (a
-        // call per unit costs more than the smaller units' arithmetic).
+        // call per unit costs more than the smaller units' arithmetic). The feeders first
+        // (the units they feed read their new state), the others forwards and backwards on
+        // alternate steps: the pass touches a little more than the L1 cache holds, and a
+        // pass that starts where the last one ended finds its first units still cached.
+        // Each unit's arithmetic is the same in either order, so are the bits.
         struct Run<'a> {
             units: &'a mut [Unit],
             u_pat: &'a [f64; N_PIN],
@@ -1213,6 +1232,8 @@ impl FastPropagator {
             y_pat: &'a mut [f64; N_POUT],
             y_unit: &'a mut [f64],
             k: usize,
+            fed_from: usize,
+            backwards: bool,
         }
         impl Kernel for Run<'_> {
             /// Whether the states that reach no output stayed finite.
@@ -1222,7 +1243,13 @@ impl FastPropagator {
                 // `x * 0` summed in the lanes: zero while every value is finite, NaN after
                 // an infinite or NaN one (a vector operation per vector of state).
                 let mut nan = o.splat(0.0);
-                for i in 0..self.units.len() {
+                let n = self.units.len();
+                for t in 0..n {
+                    let i = if self.backwards && t >= self.fed_from {
+                        n - 1 - (t - self.fed_from)
+                    } else {
+                        t
+                    };
                     let (before, rest) = self.units.split_at_mut(i);
                     let unit = &mut rest[0];
                     for i in 0..unit.inputs.len() {
@@ -1267,7 +1294,10 @@ impl FastPropagator {
             y_pat: &mut self.y_pat,
             y_unit: &mut self.y_unit,
             k,
+            fed_from: self.fed_from,
+            backwards: self.backwards,
         });
+        self.backwards = !self.backwards;
         self.dense_outputs();
         self.undoable = true;
         self.prepared = None;

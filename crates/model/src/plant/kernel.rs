@@ -286,7 +286,7 @@ pub(crate) fn combine_with<O: Ops>(o: O, cols: &[f64], w: &[f64], w2: &[f64], ou
     }
 }
 
-/// Most weights of a combination by [`combine_small`].
+/// Most weights of a combination by [`combine_small`] (beyond it, the blocked loop).
 const SMALL_WEIGHTS: usize = 32;
 
 /// A combination of `R` vectors per column (the whole of `out`): the same sums as
@@ -300,23 +300,22 @@ fn combine_small<O: Ops, const R: usize>(
     w2: &[f64],
     out: &mut [O::V],
 ) {
-    let nw = w.len() + w2.len();
-    let mut weights = [0.0; SMALL_WEIGHTS];
-    weights[..w.len()].copy_from_slice(w);
-    weights[w.len()..nw].copy_from_slice(w2);
-    let cols = &cols.as_chunks::<R>().0[..nw];
     let out: &mut [O::V; R] = out.try_into().expect("one block");
     let (mut even, mut odd) = ([o.splat(0.0); R], [o.splat(0.0); R]);
-    for (pair, ws) in cols.chunks(2).zip(weights[..nw].chunks(2)) {
-        let wj = o.splat(ws[0]);
+    // The columns with their weights, alternately into the two sums (the weights read in
+    // place: copying them into one array cost two memcpy calls per combination).
+    let mut terms = cols.as_chunks::<R>().0.iter().zip(w.iter().chain(w2));
+    while let Some((col, &wv)) = terms.next() {
+        let wj = o.splat(wv);
         for r in 0..R {
-            even[r] = o.mul_add(pair[0][r], wj, even[r]);
+            even[r] = o.mul_add(col[r], wj, even[r]);
         }
-        if let (Some(col), Some(&wv)) = (pair.get(1), ws.get(1)) {
-            let wj = o.splat(wv);
-            for r in 0..R {
-                odd[r] = o.mul_add(col[r], wj, odd[r]);
-            }
+        let Some((col, &wv)) = terms.next() else {
+            break;
+        };
+        let wj = o.splat(wv);
+        for r in 0..R {
+            odd[r] = o.mul_add(col[r], wj, odd[r]);
         }
     }
     for r in 0..R {

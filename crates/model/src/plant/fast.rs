@@ -476,12 +476,15 @@ pub struct FastPropagator {
     u_pat: [f64; N_PIN],
     /// Pattern outputs of the current state (no feedthrough).
     y_pat: [f64; N_POUT],
-    /// Direct feedthrough per physical output `[p, u_us]`: (physical input, value).
-    feed: Vec<Vec<(usize, f64)>>,
+    /// Direct feedthrough of `p` and of `u_us`: (tube, physical input, value), in the order
+    /// of the outputs (one flat list each: nested lists cost a pointer chase per output).
+    feed: [Vec<(usize, usize, f64)>; 2],
     /// Which unit owns pattern output `o` and its row there.
     owner: [(usize, usize); N_POUT],
     /// Whether the previous buffers hold the state before the last step.
     undoable: bool,
+    /// Whether a dense unit owns outputs (none does in the symmetric rig).
+    dense_outputs: bool,
     /// Units before this index include every feeder; the step passes over them first, then
     /// over the rest in alternating directions (see [`step`](Self::step)).
     fed_from: usize,
@@ -762,6 +765,16 @@ impl FastPropagator {
         let u_us_reads_v = feed[POUT_U..]
             .iter()
             .any(|f| f.iter().any(|&(i, _)| (PIN_V..PIN_N).contains(&i)));
+        let flat = |outputs: &[Vec<(usize, f64)>]| -> Vec<(usize, usize, f64)> {
+            let per_tube = outputs.iter().enumerate();
+            per_tube
+                .flat_map(|(k, f)| f.iter().map(move |&(i, v)| (k, i, v)))
+                .collect()
+        };
+        let feed = [flat(&feed[..POUT_U]), flat(&feed[POUT_U..])];
+        let dense_outputs = units
+            .iter()
+            .any(|u| matches!(u.kind, Kind::Dense(_)) && !u.outputs.is_empty());
         let mut p = FastPropagator {
             units,
             steps: Vec::new(),
@@ -780,6 +793,7 @@ impl FastPropagator {
             feed,
             owner,
             undoable: false,
+            dense_outputs,
             fed_from,
             backwards: false,
             simd,
@@ -1104,10 +1118,8 @@ impl FastPropagator {
         let rows = self.pat_cols.len() / N_TUBES;
         let yb = &self.y_pat[base..base + N_TUBES];
         kernel::combine_with(o, self.pat_cols.as_slice(), yb, &[], &mut acc.0[..rows]);
-        for (k, a) in acc.0[..N_TUBES].iter_mut().enumerate() {
-            for &(i, v) in &self.feed[base + k] {
-                *a += v * self.u_phys[i];
-            }
+        for &(k, i, v) in &self.feed[usize::from(base == POUT_U)] {
+            acc.0[k] += v * self.u_phys[i];
         }
         y.copy_from_slice(&acc.0[..N_TUBES]);
     }
@@ -1118,7 +1130,13 @@ impl FastPropagator {
         nz.copy_from_slice(&noise[..N_TUBES]);
         let key = (nz.map(f64::to_bits), u_sat.to_bits());
         if let Some(p) = &self.prepared {
-            if (p.noise, p.u_sat) == key {
+            // Compared without an early exit (`==` on the arrays called memcmp).
+            let same = p
+                .noise
+                .iter()
+                .zip(&key.0)
+                .fold(true, |eq, (a, b)| eq & (a == b));
+            if same && p.u_sat == key.1 {
                 *u_us = p.u_us;
                 return;
             }
@@ -1325,6 +1343,9 @@ impl FastPropagator {
 
     /// The pattern outputs of the dense units (`C x`; none in the symmetric rig).
     fn dense_outputs(&mut self) {
+        if !self.dense_outputs {
+            return;
+        }
         for unit in &self.units {
             if let Kind::Dense(d) = &unit.kind {
                 for (r, &o) in unit.outputs.iter().enumerate() {

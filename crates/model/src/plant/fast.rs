@@ -476,15 +476,14 @@ pub struct FastPropagator {
     u_pat: [f64; N_PIN],
     /// Pattern outputs of the current state (no feedthrough).
     y_pat: [f64; N_POUT],
-    /// Direct feedthrough of `p` and of `u_us`: (tube, physical input, value), in the order
-    /// of the outputs (one flat list each: nested lists cost a pointer chase per output).
-    feed: [Vec<(usize, usize, f64)>; 2],
+    /// Direct feedthrough of `p` and of `u_us` ([`feedthrough`]).
+    feed: Feedthrough,
     /// Which unit owns pattern output `o` and its row there.
     owner: [(usize, usize); N_POUT],
     /// Whether the previous buffers hold the state before the last step.
     undoable: bool,
-    /// Whether a dense unit owns outputs (none does in the symmetric rig).
-    dense_outputs: bool,
+    /// The dense units that own outputs (none in the symmetric rig).
+    dense_owners: Vec<usize>,
     /// Units before this index include every feeder; the step passes over them first, then
     /// over the rest in alternating directions (see [`step`](Self::step)).
     fed_from: usize,
@@ -594,26 +593,32 @@ fn pattern_matrices(
     (b_pat, c_pat)
 }
 
-/// The direct feedthrough per physical output: `(input, gain)` pairs.
+/// The direct feedthrough of `p` and of `u_us`: per output kind, `(tube, input, gain)` in
+/// the order of the tubes (one flat list each: nested lists cost a pointer chase per output
+/// in the step).
 fn feedthrough(
     ss: &StateSpace,
     in_idx: &[usize; N_PIN],
     out_idx: &[usize; N_POUT],
-) -> Result<Vec<Vec<(usize, f64)>>, String> {
-    let mut feed = vec![Vec::new(); N_POUT];
+) -> Result<Feedthrough, String> {
+    let mut feed: Feedthrough = [Vec::new(), Vec::new()];
     for (o, &oi) in out_idx.iter().enumerate() {
+        let (kind, tube) = (o / N_TUBES, o % N_TUBES);
         for (i, &ii) in in_idx.iter().enumerate() {
             let v = ss.d[(oi, ii)];
             if v != 0.0 {
                 if o >= POUT_U && i >= PIN_D {
                     return Err("u_us has direct feedthrough from the dead-zone input".into());
                 }
-                feed[o].push((i, v));
+                feed[kind].push((tube, i, v));
             }
         }
     }
     Ok(feed)
 }
+
+/// [`feedthrough`]: `[p, u_us]`, each `(tube, physical input, gain)`.
+type Feedthrough = [Vec<(usize, usize, f64)>; 2];
 
 /// The partition of the states into units: the feeders (state sets that drive units but do
 /// not depend on them: the speaker-pattern states) and, per unit, its own states with the
@@ -762,19 +767,10 @@ impl FastPropagator {
             })
             .max()
             .unwrap_or(0);
-        let u_us_reads_v = feed[POUT_U..]
-            .iter()
-            .any(|f| f.iter().any(|&(i, _)| (PIN_V..PIN_N).contains(&i)));
-        let flat = |outputs: &[Vec<(usize, f64)>]| -> Vec<(usize, usize, f64)> {
-            let per_tube = outputs.iter().enumerate();
-            per_tube
-                .flat_map(|(k, f)| f.iter().map(move |&(i, v)| (k, i, v)))
-                .collect()
-        };
-        let feed = [flat(&feed[..POUT_U]), flat(&feed[POUT_U..])];
-        let dense_outputs = units
-            .iter()
-            .any(|u| matches!(u.kind, Kind::Dense(_)) && !u.outputs.is_empty());
+        let u_us_reads_v = feed[1].iter().any(|&(_, i, _)| (PIN_V..PIN_N).contains(&i));
+        let dense_owners = (0..units.len())
+            .filter(|&i| matches!(units[i].kind, Kind::Dense(_)) && !units[i].outputs.is_empty())
+            .collect();
         let mut p = FastPropagator {
             units,
             steps: Vec::new(),
@@ -793,7 +789,7 @@ impl FastPropagator {
             feed,
             owner,
             undoable: false,
-            dense_outputs,
+            dense_owners,
             fed_from,
             backwards: false,
             simd,
@@ -1343,10 +1339,8 @@ impl FastPropagator {
 
     /// The pattern outputs of the dense units (`C x`; none in the symmetric rig).
     fn dense_outputs(&mut self) {
-        if !self.dense_outputs {
-            return;
-        }
-        for unit in &self.units {
+        for &i in &self.dense_owners {
+            let unit = &self.units[i];
             if let Kind::Dense(d) = &unit.kind {
                 for (r, &o) in unit.outputs.iter().enumerate() {
                     let row = d.c.row(r);

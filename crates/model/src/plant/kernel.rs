@@ -261,8 +261,9 @@ pub(crate) fn combine_with<O: Ops>(o: O, cols: &[f64], w: &[f64], w2: &[f64], ou
     let rows = out.len() / O::LANES;
     let cols = O::vectors(cols);
     let out = O::vectors_mut(out);
-    if (1..=4).contains(&rows) && w.len() + w2.len() <= SMALL_WEIGHTS {
-        // One block (the speaker units, the pattern transforms): each column a whole array.
+    if (1..=4).contains(&rows) {
+        // At most four vectors (the speaker units, the pattern transforms): one block, each
+        // column a whole array.
         match rows {
             1 => combine_small::<O, 1>(o, cols, w, w2, out),
             2 => combine_small::<O, 2>(o, cols, w, w2, out),
@@ -286,12 +287,8 @@ pub(crate) fn combine_with<O: Ops>(o: O, cols: &[f64], w: &[f64], w2: &[f64], ou
     }
 }
 
-/// Most weights of a combination by [`combine_small`] (beyond it, the blocked loop).
-const SMALL_WEIGHTS: usize = 32;
-
 /// A combination of `R` vectors per column (the whole of `out`): the same sums as
-/// [`combine_block`], with the weights copied into one array and the columns as arrays (no
-/// branch or bounds check per column).
+/// [`combine_block`], the columns as arrays (no bounds check per column).
 #[inline(always)]
 fn combine_small<O: Ops, const R: usize>(
     o: O,

@@ -402,8 +402,10 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
             return s;
         }
         for (i, o) in idx.zip(out) {
-            if let Err(s) = self.check_kind(func, i, VarKind::Real) {
-                return s;
+            if !self.layout.is_kind(i, VarKind::Real) {
+                if let Err(s) = self.check_kind(func, i, VarKind::Real) {
+                    return s;
+                }
             }
             match self.vars.scalar_mut(i) {
                 Some(ScalarMut::Real(x)) => *o = *x,
@@ -490,6 +492,22 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
     ) -> Status {
         if let Err(s) = self.check_state(func, Op::Set) {
             return s;
+        }
+        // The inputs of every step: one table entry per value; anything else, or a value
+        // that fails, goes through the full checks below (and their messages).
+        if self.state == State::StepComplete
+            && idx
+                .clone()
+                .zip(values)
+                .all(|(i, &x)| self.layout.step_input_accepts(i, x))
+        {
+            for (i, &x) in idx.zip(values) {
+                if let Some(ScalarMut::Real(slot)) = self.vars.scalar_mut(i) {
+                    *slot = x;
+                }
+            }
+            self.init_values_current = false;
+            return Status::Ok;
         }
         let mut tunable = false;
         for (i, &x) in idx.clone().zip(values) {

@@ -503,6 +503,11 @@ pub struct Layout {
     pub scalars: Vec<(usize, u32)>,
     /// First scalar index of each declaration.
     pub first: Vec<u32>,
+    /// Per scalar index: `Some((min, max))` for a Real input (settable while stepping, not
+    /// a tunable parameter), with the open bounds as infinities; `None` otherwise. What a
+    /// master sets every communication step is checked against this one entry, not the
+    /// full rules (whose messages explain a rejection).
+    pub step_inputs: Vec<Option<(f64, f64)>>,
 }
 
 impl Layout {
@@ -515,10 +520,23 @@ impl Layout {
                 scalars.push((d, e));
             }
         }
+        let step_inputs = scalars
+            .iter()
+            .map(|&(d, _)| {
+                let decl = &decls[d];
+                (decl.kind == VarKind::Real && decl.causality == Causality::Input).then(|| {
+                    (
+                        decl.min.unwrap_or(f64::NEG_INFINITY),
+                        decl.max.unwrap_or(f64::INFINITY),
+                    )
+                })
+            })
+            .collect();
         Layout {
             decls,
             scalars,
             first,
+            step_inputs,
         }
     }
 
@@ -526,6 +544,20 @@ impl Layout {
     pub fn lookup(&self, vr: u32) -> Option<(&VarDecl, u32)> {
         let (d, e) = *self.scalars.get(vr as usize)?;
         Some((&self.decls[d], e))
+    }
+
+    /// Whether scalar `i` exists and is a `kind`.
+    #[inline]
+    pub fn is_kind(&self, i: u32, kind: VarKind) -> bool {
+        matches!(self.scalars.get(i as usize), Some(&(d, _)) if self.decls[d].kind == kind)
+    }
+
+    /// Whether Real `x` may be set into scalar `i` while stepping without the full checks:
+    /// `i` is a Real input and `x` is finite and in its range.
+    #[inline]
+    pub fn step_input_accepts(&self, i: u32, x: f64) -> bool {
+        matches!(self.step_inputs.get(i as usize), Some(&Some((lo, hi)))
+            if x.is_finite() && x >= lo && x <= hi)
     }
 
     /// First scalar index of declaration `decl_index`.

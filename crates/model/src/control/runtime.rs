@@ -35,6 +35,41 @@ pub struct ModeRuntime {
     scratch: Vec<f64>,
 }
 
+/// `out[r] = bu[r] ua + by[r] y + sum_j ad[r, j] z[j]` (row-major `ad`), summed in that
+/// order for every row. Four rows at a time: one row's sum is a chain of dependent adds
+/// (latency-bound, most of the controller's time), four rows are independent chains. Each
+/// row's order and roundings are those of the row-by-row loop, so the bits are too.
+fn update_rows(ad: &[f64], bu: &[f64], by: &[f64], z: &[f64], ua: f64, y: f64, out: &mut [f64]) {
+    let n = z.len();
+    let mut r = 0;
+    while r + 4 <= n {
+        let mut acc = [0.0; 4];
+        for (k, a) in acc.iter_mut().enumerate() {
+            *a = bu[r + k] * ua + by[r + k] * y;
+        }
+        let rows = [
+            &ad[r * n..(r + 1) * n],
+            &ad[(r + 1) * n..(r + 2) * n],
+            &ad[(r + 2) * n..(r + 3) * n],
+            &ad[(r + 3) * n..(r + 4) * n],
+        ];
+        for (j, &zj) in z.iter().enumerate() {
+            for (a, row) in acc.iter_mut().zip(&rows) {
+                *a += row[j] * zj;
+            }
+        }
+        out[r..r + 4].copy_from_slice(&acc);
+        r += 4;
+    }
+    for (r, o) in out.iter_mut().enumerate().skip(r) {
+        let mut acc = bu[r] * ua + by[r] * y;
+        for (a, zj) in ad[r * n..(r + 1) * n].iter().zip(z) {
+            acc += a * zj;
+        }
+        *o = acc;
+    }
+}
+
 /// The saveable state of a [`ModalController`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ControllerState {
@@ -149,14 +184,7 @@ impl ModalController {
                 u += f.cz[j] * m.z[j];
             }
             let ua = if active && u.is_finite() { u } else { 0.0 };
-            for r in 0..n {
-                let row = &f.ad[r * n..(r + 1) * n];
-                let mut acc = f.bu[r] * ua + f.by[r] * y;
-                for (a, z) in row.iter().zip(&m.z) {
-                    acc += a * z;
-                }
-                m.scratch[r] = acc;
-            }
+            update_rows(&f.ad, &f.bu, &f.by, &m.z, ua, y, &mut m.scratch);
             if m.scratch.iter().all(|x| x.is_finite()) {
                 m.z.copy_from_slice(&m.scratch);
             } else {

@@ -24,7 +24,8 @@ pub struct ModeRuntime {
     pub label: String,
     pub e_mic: [f64; 12],
     pub e_act: [f64; 6],
-    pub form: EstimatorForm,
+    /// Private: `ad_cols` is derived from it.
+    form: EstimatorForm,
     pub enabled: bool,
     /// Switch-on time (s).
     pub t_on: f64,
@@ -33,40 +34,52 @@ pub struct ModeRuntime {
     /// Scratch for the state update (kept to avoid allocating per sample).
     #[serde(skip)]
     scratch: Vec<f64>,
+    /// `form.ad` column by column, for the state update (derived: not serialised, rebuilt
+    /// when missing).
+    #[serde(skip)]
+    ad_cols: Vec<f64>,
 }
 
-/// `out[r] = bu[r] ua + by[r] y + sum_j ad[r, j] z[j]` (row-major `ad`), summed in that
-/// order for every row. Four rows at a time: one row's sum is a chain of dependent adds
-/// (latency-bound, most of the controller's time), four rows are independent chains. Each
-/// row's order and roundings are those of the row-by-row loop, so the bits are too.
-fn update_rows(ad: &[f64], bu: &[f64], by: &[f64], z: &[f64], ua: f64, y: f64, out: &mut [f64]) {
-    let n = z.len();
-    let mut r = 0;
-    while r + 4 <= n {
-        let mut acc = [0.0; 4];
-        for (k, a) in acc.iter_mut().enumerate() {
-            *a = bu[r + k] * ua + by[r + k] * y;
+/// The `n x n` row-major `ad` stored column by column.
+fn columns(ad: &[f64], n: usize) -> Vec<f64> {
+    (0..n * n).map(|k| ad[(k % n) * n + k / n]).collect()
+}
+
+/// `out[r] = bu[r] ua + by[r] y + sum_j ad[r, j] z[j]` (`ad_cols`: `ad` by columns), summed
+/// in that order for every row, as one `out += ad[:, j] z[j]` per column: each row's sum
+/// is a chain of dependent adds (latency-bound row by row), while a column's update runs
+/// over all rows at once, in vectors. Each row's order and roundings (mul, then add: no
+/// fused mul-add) are those of the row-by-row loop, so the bits are too.
+fn update_rows(
+    ad_cols: &[f64],
+    bu: &[f64],
+    by: &[f64],
+    z: &[f64],
+    ua: f64,
+    y: f64,
+    out: &mut [f64],
+) {
+    if let Ok(out) = <&mut [f64; 12]>::try_from(&mut *out) {
+        // The paper's order 12: the sums stay in registers.
+        let mut acc = [0.0; 12];
+        for ((a, &b), &c) in acc.iter_mut().zip(bu).zip(by) {
+            *a = b * ua + c * y;
         }
-        let rows = [
-            &ad[r * n..(r + 1) * n],
-            &ad[(r + 1) * n..(r + 2) * n],
-            &ad[(r + 2) * n..(r + 3) * n],
-            &ad[(r + 3) * n..(r + 4) * n],
-        ];
-        for (j, &zj) in z.iter().enumerate() {
-            for (a, row) in acc.iter_mut().zip(&rows) {
-                *a += row[j] * zj;
+        for (col, &zj) in ad_cols.chunks_exact(12).zip(z) {
+            for (a, &c) in acc.iter_mut().zip(col) {
+                *a += c * zj;
             }
         }
-        out[r..r + 4].copy_from_slice(&acc);
-        r += 4;
+        *out = acc;
+        return;
     }
-    for (r, o) in out.iter_mut().enumerate().skip(r) {
-        let mut acc = bu[r] * ua + by[r] * y;
-        for (a, zj) in ad[r * n..(r + 1) * n].iter().zip(z) {
-            acc += a * zj;
+    for ((o, &b), &c) in out.iter_mut().zip(bu).zip(by) {
+        *o = b * ua + c * y;
+    }
+    for (col, &zj) in ad_cols.chunks_exact(out.len()).zip(z) {
+        for (o, &a) in out.iter_mut().zip(col) {
+            *o += a * zj;
         }
-        *o = acc;
     }
 }
 
@@ -121,6 +134,7 @@ impl ModalController {
                 t_on: 0.0,
                 z: vec![0.0; n],
                 scratch: vec![0.0; n],
+                ad_cols: columns(&f.ad, n),
             });
         }
         if !(design.actuation_scale.is_finite() && design.actuation_scale != 0.0) {
@@ -179,12 +193,15 @@ impl ModalController {
             if m.scratch.len() != n {
                 m.scratch.resize(n, 0.0);
             }
+            if m.ad_cols.len() != n * n {
+                m.ad_cols = columns(&f.ad, n);
+            }
             let mut u = f.dy * y;
             for j in 0..n {
                 u += f.cz[j] * m.z[j];
             }
             let ua = if active && u.is_finite() { u } else { 0.0 };
-            update_rows(&f.ad, &f.bu, &f.by, &m.z, ua, y, &mut m.scratch);
+            update_rows(&m.ad_cols, &f.bu, &f.by, &m.z, ua, y, &mut m.scratch);
             if m.scratch.iter().all(|x| x.is_finite()) {
                 m.z.copy_from_slice(&m.scratch);
             } else {
@@ -306,5 +323,50 @@ impl ModalController {
             m.z.copy_from_slice(&z);
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The row-by-row loop the update must match bit for bit (the estimator's formula).
+    fn by_rows(ad: &[f64], bu: &[f64], by: &[f64], z: &[f64], ua: f64, y: f64) -> Vec<f64> {
+        let n = z.len();
+        (0..n)
+            .map(|r| {
+                let mut acc = bu[r] * ua + by[r] * y;
+                for j in 0..n {
+                    acc += ad[r * n + j] * z[j];
+                }
+                acc
+            })
+            .collect()
+    }
+
+    #[test]
+    fn column_update_has_the_bits_of_the_row_sums() {
+        let mut s = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1);
+            // Spread over many binades, both signs: rounding differences would show.
+            let u = (s >> 11) as f64 / (1u64 << 53) as f64;
+            (u - 0.5) * 10f64.powi((s % 7) as i32 - 3)
+        };
+        // 12 takes the register path, the others the general one.
+        for n in [12, 7, 13, 1] {
+            let ad: Vec<f64> = (0..n * n).map(|_| next()).collect();
+            let (bu, by, z): (Vec<f64>, Vec<f64>, Vec<f64>) = (
+                (0..n).map(|_| next()).collect(),
+                (0..n).map(|_| next()).collect(),
+                (0..n).map(|_| next()).collect(),
+            );
+            let (ua, y) = (next(), next());
+            let mut out = vec![0.0; n];
+            update_rows(&columns(&ad, n), &bu, &by, &z, ua, y, &mut out);
+            let want = by_rows(&ad, &bu, &by, &z, ua, y);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&out), bits(&want), "n = {n}");
+        }
     }
 }

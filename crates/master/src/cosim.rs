@@ -299,6 +299,9 @@ struct Group {
     /// Writes of arrays of which only some elements are written start from the current
     /// values, read once before the first write.
     primed: bool,
+    /// `Some(p)` when the group's Reals are the caller's values `p..p + len` in transfer
+    /// order (scalars, each once): the FMI call then reads or writes them in place.
+    direct: Option<usize>,
 }
 
 impl Batch {
@@ -321,6 +324,7 @@ impl Batch {
                         reals: Vec::new(),
                         len: 0,
                         primed: true,
+                        direct: None,
                     });
                     groups.len() - 1
                 }
@@ -345,6 +349,15 @@ impl Batch {
             }
             g.pos.push((p, base + s.elem as usize));
         }
+        for g in &mut groups {
+            let p0 = g.pos.first().map_or(0, |&(p, _)| p);
+            let in_order = g
+                .pos
+                .iter()
+                .enumerate()
+                .all(|(k, &(p, o))| o == k && p == p0 + k);
+            g.direct = (g.ty == VarType::Real && g.len == g.pos.len() && in_order).then_some(p0);
+        }
         Batch { groups }
     }
 
@@ -352,12 +365,15 @@ impl Batch {
         for g in &mut self.groups {
             let i = &mut instances[g.inst];
             match g.ty {
-                VarType::Real => {
-                    i.get_real_into(&g.vrs, &mut g.reals)?;
-                    for &(p, o) in &g.pos {
-                        out[p] = g.reals[o];
+                VarType::Real => match g.direct {
+                    Some(p) => i.get_real_into(&g.vrs, &mut out[p..p + g.len])?,
+                    None => {
+                        i.get_real_into(&g.vrs, &mut g.reals)?;
+                        for &(p, o) in &g.pos {
+                            out[p] = g.reals[o];
+                        }
                     }
-                }
+                },
                 VarType::Integer => {
                     let v = i.get_integer(&g.vrs)?;
                     for &(p, o) in &g.pos {
@@ -382,16 +398,19 @@ impl Batch {
         for g in &mut self.groups {
             let i = &mut instances[g.inst];
             match g.ty {
-                VarType::Real => {
-                    if !g.primed {
-                        i.get_real_into(&g.vrs, &mut g.reals)?;
-                        g.primed = true;
+                VarType::Real => match g.direct {
+                    Some(p) => i.set_real(&g.vrs, &values[p..p + g.len])?,
+                    None => {
+                        if !g.primed {
+                            i.get_real_into(&g.vrs, &mut g.reals)?;
+                            g.primed = true;
+                        }
+                        for &(p, o) in &g.pos {
+                            g.reals[o] = values[p];
+                        }
+                        i.set_real(&g.vrs, &g.reals)?
                     }
-                    for &(p, o) in &g.pos {
-                        g.reals[o] = values[p];
-                    }
-                    i.set_real(&g.vrs, &g.reals)?
-                }
+                },
                 VarType::Integer => {
                     let mut v = if g.primed {
                         vec![0; g.len]

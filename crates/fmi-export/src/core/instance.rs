@@ -401,6 +401,13 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
         if let Err(s) = self.ensure_initialization_values(func, idx.clone()) {
             return s;
         }
+        if let Some(run) = consecutive(idx.clone(), out.len()).and_then(|i| self.vars.reals_mut(i))
+        {
+            if let Some(run) = run.get(..out.len()) {
+                out.copy_from_slice(run);
+                return Status::Ok;
+            }
+        }
         for (i, o) in idx.zip(out) {
             if !self.layout.is_kind(i, VarKind::Real) {
                 if let Err(s) = self.check_kind(func, i, VarKind::Real) {
@@ -501,9 +508,15 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
                 .zip(values)
                 .all(|(i, &x)| self.layout.step_input_accepts(i, x))
         {
-            for (i, &x) in idx.zip(values) {
-                if let Some(ScalarMut::Real(slot)) = self.vars.scalar_mut(i) {
-                    *slot = x;
+            let run = consecutive(idx.clone(), values.len()).and_then(|i| self.vars.reals_mut(i));
+            match run.and_then(|r| r.get_mut(..values.len())) {
+                Some(run) => run.copy_from_slice(values),
+                None => {
+                    for (i, &x) in idx.zip(values) {
+                        if let Some(ScalarMut::Real(slot)) = self.vars.scalar_mut(i) {
+                            *slot = x;
+                        }
+                    }
                 }
             }
             self.init_values_current = false;
@@ -634,5 +647,37 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
             .validate_state(&s.model)
             .map_err(|e| format!("model state rejected: {e}"))?;
         Ok(s)
+    }
+}
+
+/// The first of `n` scalar indices if they are `i, i + 1, ..` (a whole array, as masters
+/// ask for one): then one slice copy moves them all.
+fn consecutive(mut idx: impl Iterator<Item = u32>, n: usize) -> Option<u32> {
+    let first = idx.next()?;
+    let mut count = 1;
+    for i in idx {
+        if Some(i) != first.checked_add(count) {
+            return None;
+        }
+        count += 1;
+    }
+    (count as usize == n).then_some(first)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::consecutive;
+
+    #[test]
+    fn consecutive_runs_only() {
+        assert_eq!(consecutive([4, 5, 6].into_iter(), 3), Some(4));
+        assert_eq!(consecutive([4].into_iter(), 1), Some(4));
+        // a gap, a repeat, a reversed pair, a count that is not the values' count
+        assert_eq!(consecutive([4, 6, 7].into_iter(), 3), None);
+        assert_eq!(consecutive([4, 4].into_iter(), 2), None);
+        assert_eq!(consecutive([5, 4].into_iter(), 2), None);
+        assert_eq!(consecutive([4, 5].into_iter(), 3), None);
+        assert_eq!(consecutive(std::iter::empty(), 0), None);
+        assert_eq!(consecutive([u32::MAX, 0].into_iter(), 2), None);
     }
 }

@@ -107,6 +107,19 @@ macro_rules! variables {
                 )*
                 ::core::option::Option::None
             }
+
+            #[allow(unused_assignments, unused_mut)]
+            fn reals_mut(&mut self, vr: u32) -> ::core::option::Option<&mut [f64]> {
+                let mut base: u32 = 0;
+                $(
+                    let len = <$crate::__fmi_rust_ty!($ty) as $crate::VarSlot>::LEN;
+                    if vr >= base && vr - base < len {
+                        return $crate::VarSlot::reals_mut(&mut self.$field, (vr - base) as usize);
+                    }
+                    base += len;
+                )*
+                ::core::option::Option::None
+            }
         }
     };
 }

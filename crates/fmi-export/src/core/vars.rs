@@ -442,6 +442,17 @@ pub trait VarSlot {
     fn zeroed() -> Self;
     /// Element `i`, `None` if out of bounds.
     fn scalar_mut(&mut self, i: usize) -> Option<ScalarMut<'_>>;
+    /// Elements `i..` as one slice of Reals, `None` for other types (one copy serves a
+    /// master's Get/Set of a whole array).
+    fn reals_mut(&mut self, i: usize) -> Option<&mut [f64]>;
+    /// Elements `i..` of an array of these, as Reals: `None` unless they are `f64`.
+    fn real_run(items: &mut [Self], i: usize) -> Option<&mut [f64]>
+    where
+        Self: Sized,
+    {
+        let _ = (items, i);
+        None
+    }
 }
 
 macro_rules! scalar_slot {
@@ -454,13 +465,31 @@ macro_rules! scalar_slot {
             fn scalar_mut(&mut self, i: usize) -> Option<ScalarMut<'_>> {
                 (i == 0).then_some(ScalarMut::$variant(self))
             }
+            fn reals_mut(&mut self, _i: usize) -> Option<&mut [f64]> {
+                None
+            }
         }
     };
 }
-scalar_slot!(f64, Real, 0.0);
 scalar_slot!(i32, Integer, 0);
 scalar_slot!(bool, Boolean, false);
 scalar_slot!(String, String, String::new());
+
+impl VarSlot for f64 {
+    const LEN: u32 = 1;
+    fn zeroed() -> Self {
+        0.0
+    }
+    fn scalar_mut(&mut self, i: usize) -> Option<ScalarMut<'_>> {
+        (i == 0).then_some(ScalarMut::Real(self))
+    }
+    fn reals_mut(&mut self, i: usize) -> Option<&mut [f64]> {
+        (i == 0).then(|| std::slice::from_mut(self))
+    }
+    fn real_run(items: &mut [f64], i: usize) -> Option<&mut [f64]> {
+        items.get_mut(i..)
+    }
+}
 
 impl<T: VarSlot, const N: usize> VarSlot for [T; N] {
     const LEN: u32 = N as u32 * T::LEN;
@@ -469,6 +498,9 @@ impl<T: VarSlot, const N: usize> VarSlot for [T; N] {
     }
     fn scalar_mut(&mut self, i: usize) -> Option<ScalarMut<'_>> {
         self.get_mut(i).and_then(|x| x.scalar_mut(0))
+    }
+    fn reals_mut(&mut self, i: usize) -> Option<&mut [f64]> {
+        T::real_run(self, i)
     }
 }
 
@@ -480,6 +512,10 @@ pub trait Variables: Sized + Send + 'static {
     fn zeroed() -> Self;
     /// The scalar with value reference `vr`.
     fn scalar_mut(&mut self, vr: u32) -> Option<ScalarMut<'_>>;
+
+    /// The Reals from scalar `vr` to the end of its declaration, `None` if `vr` is not a
+    /// Real.
+    fn reals_mut(&mut self, vr: u32) -> Option<&mut [f64]>;
 
     /// Read the scalar with value reference `vr`.
     fn value(&mut self, vr: u32) -> Option<Value> {

@@ -97,31 +97,33 @@ macro_rules! variables {
 
             #[allow(unused_assignments, unused_mut)]
             fn scalar_mut(&mut self, vr: u32) -> ::core::option::Option<$crate::ScalarMut<'_>> {
-                let mut base: u32 = 0;
-                $(
-                    let len = <$crate::__fmi_rust_ty!($ty) as $crate::VarSlot>::LEN;
-                    if vr >= base && vr - base < len {
-                        return $crate::VarSlot::scalar_mut(&mut self.$field, (vr - base) as usize);
-                    }
-                    base += len;
-                )*
-                ::core::option::Option::None
+                $crate::__fmi_by_vr!(self, vr, scalar_mut, $($field: $ty),*)
             }
 
             #[allow(unused_assignments, unused_mut)]
             fn reals_mut(&mut self, vr: u32) -> ::core::option::Option<&mut [f64]> {
-                let mut base: u32 = 0;
-                $(
-                    let len = <$crate::__fmi_rust_ty!($ty) as $crate::VarSlot>::LEN;
-                    if vr >= base && vr - base < len {
-                        return $crate::VarSlot::reals_mut(&mut self.$field, (vr - base) as usize);
-                    }
-                    base += len;
-                )*
-                ::core::option::Option::None
+                $crate::__fmi_by_vr!(self, vr, reals_mut, $($field: $ty),*)
             }
         }
     };
+}
+
+/// `VarSlot::$method` of the field that holds value reference `vr` (its element index
+/// within the field), `None` past the last field.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi_by_vr {
+    ($self:ident, $vr:ident, $method:ident, $($field:ident : $ty:tt),*) => {{
+        let mut base: u32 = 0;
+        $(
+            let len = <$crate::__fmi_rust_ty!($ty) as $crate::VarSlot>::LEN;
+            if $vr >= base && $vr - base < len {
+                return $crate::VarSlot::$method(&mut $self.$field, ($vr - base) as usize);
+            }
+            base += len;
+        )*
+        ::core::option::Option::None
+    }};
 }
 
 #[doc(hidden)]

@@ -508,18 +508,7 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
                 .zip(values)
                 .all(|(i, &x)| self.layout.step_input_accepts(i, x))
         {
-            let run = consecutive(idx.clone(), values.len()).and_then(|i| self.vars.reals_mut(i));
-            match run.and_then(|r| r.get_mut(..values.len())) {
-                Some(run) => run.copy_from_slice(values),
-                None => {
-                    for (i, &x) in idx.zip(values) {
-                        if let Some(ScalarMut::Real(slot)) = self.vars.scalar_mut(i) {
-                            *slot = x;
-                        }
-                    }
-                }
-            }
-            self.init_values_current = false;
+            self.write_reals(idx, values);
             return Status::Ok;
         }
         let mut tunable = false;
@@ -534,13 +523,25 @@ impl<M: CoSimModel, F: Face> Instance<M, F> {
             let vals = values.iter().map(|&x| Value::Real(x)).collect();
             return self.set_values(func, &idx, vals);
         }
-        for (i, &x) in idx.zip(values) {
-            if let Some(ScalarMut::Real(slot)) = self.vars.scalar_mut(i) {
-                *slot = x;
+        self.write_reals(idx, values);
+        Status::Ok
+    }
+
+    /// Store checked Reals `idx[k] = values[k]`: one slice copy for a run of consecutive
+    /// scalars (a whole array), else scalar by scalar.
+    fn write_reals(&mut self, idx: impl Iterator<Item = u32> + Clone, values: &[f64]) {
+        let run = consecutive(idx.clone(), values.len()).and_then(|i| self.vars.reals_mut(i));
+        match run.and_then(|r| r.get_mut(..values.len())) {
+            Some(run) => run.copy_from_slice(values),
+            None => {
+                for (i, &x) in idx.zip(values) {
+                    if let Some(ScalarMut::Real(slot)) = self.vars.scalar_mut(i) {
+                        *slot = x;
+                    }
+                }
             }
         }
         self.init_values_current = false;
-        Status::Ok
     }
 
     /// DoStep from `t` by `h`. A discarded step leaves the instance as the model left it

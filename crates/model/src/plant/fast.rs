@@ -90,6 +90,9 @@ struct ModalFeed {
     /// The feeder's contribution to the outputs, `C_R Y`, per output row packed like the
     /// feeder's state (`kernel::Feed`).
     c_feed: Packed,
+    /// Where a copy of `c_feed` starts in each step's coefficient stream (after the unit's
+    /// own coefficients).
+    c_at: usize,
 }
 
 #[derive(Clone, Debug)]
@@ -148,10 +151,6 @@ impl Modal {
     }
     fn q_mut<'a>(&self, q: &'a mut [f64]) -> &'a mut [f64] {
         &mut q[self.q_at..self.q_at + self.shape.state_len()]
-    }
-    /// Its coefficients in the propagator's coefficient buffer.
-    fn coef<'a>(&self, coef: &'a [f64]) -> &'a [f64] {
-        &coef[self.coef_at..self.coef_at + self.shape.coef_len()]
     }
 
     /// Block-diagonal union of modal blocks without inputs, outputs and feeders.
@@ -221,16 +220,105 @@ impl Modal {
     }
 }
 
-/// The feeder term of a modal unit's outputs from its feeder among the units `before` it
-/// (feeders are dense and come first).
-fn feed_of<'a>(feed: Option<&'a ModalFeed>, before: &'a [Unit]) -> Option<kernel::Feed<'a>> {
-    feed.map(|f| match &before[f.unit].kind {
-        Kind::Dense(d) => kernel::Feed {
-            c: f.c_feed.as_slice(),
-            x: d.x.as_slice(),
-        },
-        Kind::Modal(_) => unreachable!("feeders are dense"),
-    })
+/// A unit's part of the step's pass, as offsets into the propagator's buffers. The pass
+/// reads these instead of the units: once the coefficient stream has evicted the units from
+/// the L1 cache, each pointer followed from a unit to its box, feeder and index vectors was
+/// a cache miss of its own (a dependent chain per unit).
+#[derive(Clone, Copy, Debug)]
+struct Task {
+    /// Its pattern input channels and the pattern outputs it owns: ranges of `io`.
+    inputs: (usize, usize),
+    outputs: (usize, usize),
+    /// Where its coefficients start in the step's stream and its state in the state buffer.
+    coef_at: usize,
+    q_at: usize,
+    kind: TaskKind,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum TaskKind {
+    Modal {
+        shape: kernel::Shape,
+        feed: Option<FeedAt>,
+    },
+    Dense {
+        n: usize,
+        rows: usize,
+    },
+}
+
+/// A modal unit's feeder term: its coefficients in the stream and the feeder's state
+/// (earlier in the state buffer than the unit's own: feeders come first).
+#[derive(Clone, Copy, Debug)]
+struct FeedAt {
+    c_at: usize,
+    c_len: usize,
+    x_at: usize,
+    x_len: usize,
+}
+
+impl Task {
+    /// The feeder term from the coefficient stream and the states `head` before the unit's.
+    fn feed<'a>(&self, coef: &'a [f64], head: &'a [f64]) -> Option<kernel::Feed<'a>> {
+        match self.kind {
+            TaskKind::Modal { feed: Some(f), .. } => Some(kernel::Feed {
+                c: &coef[f.c_at..f.c_at + f.c_len],
+                x: &head[f.x_at..f.x_at + f.x_len],
+            }),
+            _ => None,
+        }
+    }
+}
+
+/// The units' tasks and their input and output channels (laid out already).
+fn schedule(units: &[Unit]) -> (Vec<Task>, Vec<usize>) {
+    let mut io = Vec::new();
+    let mut range = |v: &[usize]| {
+        io.extend_from_slice(v);
+        (io.len() - v.len(), v.len())
+    };
+    let tasks = units
+        .iter()
+        .map(|u| {
+            let (inputs, outputs) = (range(&u.inputs), range(&u.outputs));
+            let (coef_at, q_at, kind) = match &u.kind {
+                Kind::Modal(m) => {
+                    let feed = m.feed.as_ref().map(|f| {
+                        let Kind::Dense(d) = &units[f.unit].kind else {
+                            unreachable!("feeders are dense")
+                        };
+                        assert!(d.x_at + d.rows() <= m.q_at, "feeders come first");
+                        FeedAt {
+                            c_at: f.c_at,
+                            c_len: f.c_feed.len(),
+                            x_at: d.x_at,
+                            x_len: d.rows(),
+                        }
+                    });
+                    let kind = TaskKind::Modal {
+                        shape: m.shape,
+                        feed,
+                    };
+                    (m.coef_at, m.q_at, kind)
+                }
+                Kind::Dense(d) => {
+                    let kind = TaskKind::Dense {
+                        n: d.n(),
+                        rows: d.rows(),
+                    };
+                    (d.coef_at, d.x_at, kind)
+                }
+            };
+            Task {
+                inputs,
+                outputs,
+                coef_at,
+                q_at,
+                kind,
+            }
+        })
+        .collect();
+    (tasks, io)
 }
 
 #[derive(Clone, Debug)]
@@ -238,26 +326,23 @@ struct Dense {
     a: DMatrix<f64>,
     b: DMatrix<f64>,
     c: DMatrix<f64>,
-    /// Per step length, the columns of `[Phi Gamma]`, each padded to whole vectors.
-    steps: Vec<(f64, Packed)>,
     lanes: usize,
-    /// The state, padded like a column (the padding stays zero, as do Phi's padding rows).
-    x: Packed,
-    /// The state before the last step (the step writes out of place, for an undo).
-    scratch: Packed,
+    /// Where its state (padded like a column: the padding stays zero, as do Phi's padding
+    /// rows) and its columns of `[Phi Gamma]` start in the propagator's packed buffers
+    /// (doubles), beside the modal units' (so the step's buffer swap covers it too).
+    x_at: usize,
+    coef_at: usize,
 }
 
 impl Dense {
     fn new(a: DMatrix<f64>, b: DMatrix<f64>, c: DMatrix<f64>, isa: Isa) -> Dense {
-        let rows = a.nrows().div_ceil(isa.lanes()) * isa.lanes();
         Dense {
             a,
             b,
             c,
-            steps: Vec::new(),
             lanes: isa.lanes(),
-            x: Packed::zeros(rows),
-            scratch: Packed::zeros(rows),
+            x_at: 0,
+            coef_at: 0,
         }
     }
 
@@ -265,21 +350,30 @@ impl Dense {
         self.a.nrows()
     }
 
-    /// The state (without the padding).
-    fn x(&self) -> &[f64] {
-        &self.x.as_slice()[..self.n()]
+    /// Doubles of its padded state (and of each of its columns).
+    fn rows(&self) -> usize {
+        self.n().div_ceil(self.lanes) * self.lanes
     }
 
-    fn set_x(&mut self, x: &[f64]) {
+    /// Doubles of its columns of `[Phi Gamma]`.
+    fn coef_len(&self) -> usize {
+        self.rows() * (self.n() + self.b.ncols())
+    }
+
+    /// Its state in the propagator's state buffer (without the padding).
+    fn x<'a>(&self, q: &'a [f64]) -> &'a [f64] {
+        &q[self.x_at..self.x_at + self.n()]
+    }
+
+    fn set_x(&self, q: &mut [f64], x: &[f64]) {
         let n = self.n();
-        self.x.fill(0.0);
-        self.x.as_mut_slice()[..n].copy_from_slice(x);
+        let xp = &mut q[self.x_at..self.x_at + self.rows()];
+        xp.fill(0.0);
+        xp[..n].copy_from_slice(x);
     }
 
-    fn discretised(&mut self, dt: f64) -> usize {
-        if let Some(k) = self.steps.iter().position(|s| s.0 == dt) {
-            return k;
-        }
+    /// Its columns of `[Phi Gamma]` for the step `dt`, each padded to whole vectors.
+    fn coefficients(&self, dt: f64) -> Vec<f64> {
         let n = self.n();
         let sys = StateSpace::unnamed(
             self.a.clone(),
@@ -288,27 +382,12 @@ impl Dense {
             DMatrix::zeros(0, self.b.ncols()),
         );
         let d = c2d_zoh(&sys, dt);
-        let rows = n.div_ceil(self.lanes) * self.lanes;
-        let mut cols = Packed::zeros(rows * (n + self.b.ncols()));
-        let data = cols.as_mut_slice();
+        let rows = self.rows();
+        let mut cols = vec![0.0; self.coef_len()];
         for (j, col) in d.a.column_iter().chain(d.b.column_iter()).enumerate() {
-            data[j * rows..j * rows + n].copy_from_slice(col.as_slice());
+            cols[j * rows..j * rows + n].copy_from_slice(col.as_slice());
         }
-        if self.steps.len() >= CACHE {
-            self.steps.truncate(CACHE - 1);
-        }
-        self.steps.push((dt, cols));
-        self.steps.len() - 1
-    }
-
-    /// `x <- Phi x + Gamma u` with the discretisation `k`, column by column.
-    #[inline(always)]
-    fn step_with<O: Ops>(&mut self, o: O, u: &[f64], k: usize) {
-        std::mem::swap(&mut self.x, &mut self.scratch);
-        let n = self.n();
-        let cols = self.steps[k].1.as_slice();
-        let x0 = &self.scratch.as_slice()[..n];
-        kernel::combine_with(o, cols, x0, u, self.x.as_mut_slice());
+        cols
     }
 }
 
@@ -346,7 +425,6 @@ struct Unit {
     cond: f64,
     residual: f64,
     kind: Kind,
-    u: Vec<f64>,
 }
 
 impl Unit {
@@ -393,7 +471,6 @@ impl Unit {
             cond,
             residual,
             kind: Kind::Modal(Box::new(Modal::merge(modals))),
-            u: Vec::new(),
         }
     }
 }
@@ -448,13 +525,20 @@ pub struct UnitInfo {
 #[derive(Clone, Debug)]
 pub struct FastPropagator {
     units: Vec<Unit>,
+    /// The units as the step's pass reads them, and their input and output channels.
+    tasks: Vec<Task>,
+    io: Vec<usize>,
+    /// A unit's inputs (scratch of the step).
+    u_unit: [f64; N_PIN],
+    /// Doubles of a step's coefficients.
+    coef_len: usize,
     /// Per step length (the nominal one first, at most [`CACHE`]), the packed coefficients
-    /// of every modal unit, one block after the other (one stream for the step's pass).
+    /// of every unit, one block after the other (one stream for the step's pass).
     steps: Vec<(f64, Packed)>,
     /// The index in `steps` of the last step length used.
     last: usize,
-    /// Every modal unit's modal coordinates, packed one block after the other, and the
-    /// state before the last step (the step writes out of place, so that it can be undone
+    /// Every unit's state (modal coordinates, or a dense unit's padded state), packed one
+    /// block after the other, and the state before the last step (the step writes out of place, so that it can be undone
     /// by swapping back).
     q: Packed,
     q_prev: Packed,
@@ -738,18 +822,31 @@ impl FastPropagator {
         let (b_pat, c_pat) = pattern_matrices((&bt, &ct), (&in_idx, &out_idx), &e_tube, &e_sp);
         let feed = feedthrough(ss, &in_idx, &out_idx)?;
         let (feeders, specs) = unit_partition(net, &at)?;
-        let (mut units, owner) = Self::units(&at, &b_pat, &c_pat, feeders, specs, dt, simd)?;
-        // The modal units' places in the packed buffers.
+        let (mut units, owner) = Self::units(&at, &b_pat, &c_pat, feeders, specs, simd)?;
+        // The units' places in the packed buffers (in unit order: feeders first).
         let (mut coef_len, mut q_len, mut max_out) = (0, 0, 0);
         for u in &mut units {
-            if let Kind::Modal(m) = &mut u.kind {
-                m.coef_at = coef_len;
-                m.q_at = q_len;
-                coef_len += m.shape.coef_len();
-                q_len += m.shape.state_len();
+            match &mut u.kind {
+                Kind::Modal(m) => {
+                    m.coef_at = coef_len;
+                    m.q_at = q_len;
+                    coef_len += m.shape.coef_len();
+                    q_len += m.shape.state_len();
+                    if let Some(f) = &mut m.feed {
+                        f.c_at = coef_len;
+                        coef_len += f.c_feed.len();
+                    }
+                }
+                Kind::Dense(d) => {
+                    d.coef_at = coef_len;
+                    d.x_at = q_len;
+                    coef_len += d.coef_len();
+                    q_len += d.rows();
+                }
             }
             max_out = max_out.max(u.outputs.len());
         }
+        let (tasks, io) = schedule(&units);
         let rows = transform_rows(isa);
         let mut tube_cols = Packed::zeros(N_TUBES * rows);
         let mut pat_cols = Packed::zeros(N_TUBES * rows);
@@ -773,6 +870,10 @@ impl FastPropagator {
             .collect();
         let mut p = FastPropagator {
             units,
+            tasks,
+            io,
+            u_unit: [0.0; N_PIN],
+            coef_len,
             steps: Vec::new(),
             last: 0,
             q: Packed::zeros(q_len),
@@ -809,7 +910,6 @@ impl FastPropagator {
         c_pat: &DMatrix<f64>,
         feeders: Vec<Vec<usize>>,
         specs: Vec<(Vec<usize>, Option<usize>)>,
-        dt: f64,
         simd: Token,
     ) -> Result<(Vec<Unit>, Owners), String> {
         let n = at.nrows();
@@ -865,7 +965,7 @@ impl FastPropagator {
                 c,
                 force_dense: is_feeder,
             };
-            units.push(Self::unit(spec, dt, simd)?);
+            units.push(Self::unit(spec, simd)?);
         }
         if let Some(o) = owner.iter().position(|o| o.0 == usize::MAX) {
             return Err(format!("pattern output {o} is not inside one unit"));
@@ -874,7 +974,7 @@ impl FastPropagator {
         Ok((units, owner))
     }
 
-    fn unit(spec: UnitSpec, dt: f64, simd: Token) -> Result<Unit, String> {
+    fn unit(spec: UnitSpec, simd: Token) -> Result<Unit, String> {
         let UnitSpec {
             span,
             nr,
@@ -988,6 +1088,7 @@ impl FastPropagator {
                     states: span[nr..].to_vec(),
                     ytil,
                     c_feed,
+                    c_at: 0,
                 });
             }
             let c_re = (0..outputs.len())
@@ -1026,13 +1127,11 @@ impl FastPropagator {
             Some(md) => (span[..nr].to_vec(), Kind::Modal(Box::new(md))),
             None => {
                 // Dense over the whole span (its own copy of any feeder states).
-                let mut d = Dense::new(a.clone(), b.clone(), c.clone(), simd.isa());
-                d.discretised(dt);
+                let d = Dense::new(a.clone(), b.clone(), c.clone(), simd.isa());
                 (span.clone(), Kind::Dense(Box::new(d)))
             }
         };
         Ok(Unit {
-            u: vec![0.0; inputs.len()],
             states,
             inputs,
             outputs,
@@ -1183,8 +1282,7 @@ impl FastPropagator {
         self.simd.run(Run(self, p));
     }
 
-    /// The discretisation index of `dt` (computed for every unit if new; the dense units
-    /// keep their own caches, in the same order).
+    /// The discretisation index of `dt` (computed for every unit if new).
     fn discretised(&mut self, dt: f64) -> usize {
         if self.steps.get(self.last).is_some_and(|s| s.0 == dt) {
             return self.last;
@@ -1193,35 +1291,30 @@ impl FastPropagator {
             self.last = k;
             return k;
         }
-        let mut coef = Packed::zeros(
-            self.units
-                .iter()
-                .map(|u| match &u.kind {
-                    Kind::Modal(m) => m.shape.coef_len(),
-                    Kind::Dense(_) => 0,
-                })
-                .sum(),
-        );
-        if self.steps.len() >= CACHE {
-            self.steps.truncate(CACHE - 1);
-        }
-        let k = self.steps.len();
-        for u in &mut self.units {
-            match &mut u.kind {
+        let mut coef = Packed::zeros(self.coef_len);
+        let data = coef.as_mut_slice();
+        for u in &self.units {
+            match &u.kind {
                 Kind::Modal(m) => {
                     let c = m.coefficients(dt);
-                    coef.as_mut_slice()[m.coef_at..m.coef_at + c.len()]
-                        .copy_from_slice(c.as_slice());
+                    data[m.coef_at..m.coef_at + c.len()].copy_from_slice(c.as_slice());
+                    if let Some(f) = &m.feed {
+                        let c = f.c_feed.as_slice();
+                        data[f.c_at..f.c_at + c.len()].copy_from_slice(c);
+                    }
                 }
                 Kind::Dense(d) => {
-                    let kd = d.discretised(dt);
-                    debug_assert_eq!(kd, k, "the caches evict alike");
+                    let c = d.coefficients(dt);
+                    data[d.coef_at..d.coef_at + c.len()].copy_from_slice(&c);
                 }
             }
         }
+        if self.steps.len() >= CACHE {
+            self.steps.truncate(CACHE - 1);
+        }
         self.steps.push((dt, coef));
-        self.last = k;
-        k
+        self.last = self.steps.len() - 1;
+        self.last
     }
 
     /// Exact step over `dt` with the inputs held. Returns whether the new state is finite
@@ -1238,14 +1331,15 @@ impl FastPropagator {
         // pass that starts where the last one ended finds its first units still cached.
         // Each unit's arithmetic is the same in either order, so are the bits.
         struct Run<'a> {
-            units: &'a mut [Unit],
+            tasks: &'a [Task],
+            io: &'a [usize],
             u_pat: &'a [f64; N_PIN],
+            u_unit: &'a mut [f64; N_PIN],
             coef: &'a [f64],
             q0: &'a [f64],
             q: &'a mut [f64],
             y_pat: &'a mut [f64; N_POUT],
             y_unit: &'a mut [f64],
-            k: usize,
             fed_from: usize,
             backwards: bool,
         }
@@ -1257,42 +1351,55 @@ impl FastPropagator {
                 // `x * 0` summed in the lanes: zero while every value is finite, NaN after
                 // an infinite or NaN one (a vector operation per vector of state).
                 let mut nan = o.splat(0.0);
-                let n = self.units.len();
+                let n = self.tasks.len();
                 for t in 0..n {
                     let i = if self.backwards && t >= self.fed_from {
                         n - 1 - (t - self.fed_from)
                     } else {
                         t
                     };
-                    let (before, rest) = self.units.split_at_mut(i);
-                    let unit = &mut rest[0];
-                    for i in 0..unit.inputs.len() {
-                        unit.u[i] = self.u_pat[unit.inputs[i]];
+                    let task = &self.tasks[i];
+                    let (at, ni) = task.inputs;
+                    let u = &mut self.u_unit[..ni];
+                    for (u, &c) in u.iter_mut().zip(&self.io[at..at + ni]) {
+                        *u = self.u_pat[c];
                     }
-                    match &mut unit.kind {
-                        Kind::Modal(m) => {
-                            let y = &mut self.y_unit[..m.shape.outputs];
-                            let q = m.q_mut(self.q);
+                    // The states before the unit's own (its feeder's among them), and its own.
+                    let (head, q) = self.q.split_at_mut(task.q_at);
+                    match task.kind {
+                        TaskKind::Modal { shape, .. } => {
+                            let y = &mut self.y_unit[..shape.outputs];
+                            let q = &mut q[..shape.state_len()];
                             kernel::step_with(
                                 o,
-                                m.shape,
-                                m.coef(self.coef),
-                                &unit.u,
-                                m.q(self.q0),
+                                shape,
+                                &self.coef[task.coef_at..task.coef_at + shape.coef_len()],
+                                u,
+                                &self.q0[task.q_at..task.q_at + shape.state_len()],
                                 q,
-                                feed_of(m.feed.as_ref(), before),
+                                task.feed(self.coef, head),
                                 y,
                             );
-                            for r in 0..unit.outputs.len() {
-                                self.y_pat[unit.outputs[r]] = y[r];
+                            let (at, no) = task.outputs;
+                            for (&c, &v) in self.io[at..at + no].iter().zip(y.iter()) {
+                                self.y_pat[c] = v;
                             }
-                            if unit.outputs.is_empty() {
+                            if no == 0 {
                                 nan = kernel::add_times_zero(o, q, nan);
                             }
                         }
-                        Kind::Dense(d) => {
-                            d.step_with(o, &unit.u, self.k);
-                            nan = kernel::add_times_zero(o, d.x.as_slice(), nan);
+                        TaskKind::Dense { n, rows } => {
+                            // `x <- Phi x + Gamma u`, column by column.
+                            let cols = (n + ni) * rows;
+                            let x = &mut q[..rows];
+                            kernel::combine_with(
+                                o,
+                                &self.coef[task.coef_at..task.coef_at + cols],
+                                &self.q0[task.q_at..task.q_at + n],
+                                u,
+                                x,
+                            );
+                            nan = kernel::add_times_zero(o, x, nan);
                         }
                     }
                 }
@@ -1300,14 +1407,15 @@ impl FastPropagator {
             }
         }
         let rest_finite = self.simd.run(Run {
-            units: &mut self.units,
+            tasks: &self.tasks,
+            io: &self.io,
             u_pat: &self.u_pat,
+            u_unit: &mut self.u_unit,
             coef: self.steps[k].1.as_slice(),
             q0: self.q_prev.as_slice(),
             q: self.q.as_mut_slice(),
             y_pat: &mut self.y_pat,
             y_unit: &mut self.y_unit,
-            k,
             fed_from: self.fed_from,
             backwards: self.backwards,
         });
@@ -1326,11 +1434,6 @@ impl FastPropagator {
             return false;
         }
         std::mem::swap(&mut self.q, &mut self.q_prev);
-        for unit in &mut self.units {
-            if let Kind::Dense(d) = &mut unit.kind {
-                std::mem::swap(&mut d.x, &mut d.scratch);
-            }
-        }
         self.y_pat = self.y_prev;
         self.undoable = false;
         self.prepared = None;
@@ -1344,7 +1447,8 @@ impl FastPropagator {
             if let Kind::Dense(d) = &unit.kind {
                 for (r, &o) in unit.outputs.iter().enumerate() {
                     let row = d.c.row(r);
-                    self.y_pat[o] = row.iter().zip(d.x()).map(|(a, b)| a * b).sum();
+                    let x = d.x(self.q.as_slice());
+                    self.y_pat[o] = row.iter().zip(x).map(|(a, b)| a * b).sum();
                 }
             }
         }
@@ -1354,7 +1458,8 @@ impl FastPropagator {
     /// them.
     fn refresh_outputs(&mut self) {
         struct Run<'a> {
-            units: &'a [Unit],
+            tasks: &'a [Task],
+            io: &'a [usize],
             coef: &'a [f64],
             q: &'a [f64],
             y_pat: &'a mut [f64; N_POUT],
@@ -1364,13 +1469,16 @@ impl FastPropagator {
             type Output = ();
             #[inline(always)]
             fn run<O: Ops>(self, o: O) {
-                for (i, unit) in self.units.iter().enumerate() {
-                    if let Kind::Modal(m) = &unit.kind {
-                        let y = &mut self.y_unit[..m.shape.outputs];
-                        let feed = feed_of(m.feed.as_ref(), &self.units[..i]);
-                        kernel::outputs_with(o, m.shape, m.coef(self.coef), m.q(self.q), feed, y);
-                        for (&o, &v) in unit.outputs.iter().zip(y.iter()) {
-                            self.y_pat[o] = v;
+                for task in self.tasks {
+                    if let TaskKind::Modal { shape, .. } = task.kind {
+                        let y = &mut self.y_unit[..shape.outputs];
+                        let (head, q) = self.q.split_at(task.q_at);
+                        let coef = &self.coef[task.coef_at..task.coef_at + shape.coef_len()];
+                        let feed = task.feed(self.coef, head);
+                        kernel::outputs_with(o, shape, coef, &q[..shape.state_len()], feed, y);
+                        let (at, no) = task.outputs;
+                        for (&c, &v) in self.io[at..at + no].iter().zip(y.iter()) {
+                            self.y_pat[c] = v;
                         }
                     }
                 }
@@ -1378,7 +1486,8 @@ impl FastPropagator {
         }
         // Every step length has the same output rows.
         self.simd.run(Run {
-            units: &self.units,
+            tasks: &self.tasks,
+            io: &self.io,
             coef: self.steps[0].1.as_slice(),
             q: self.q.as_slice(),
             y_pat: &mut self.y_pat,
@@ -1405,18 +1514,14 @@ impl FastPropagator {
                         s.push(im);
                     }
                 }
-                Kind::Dense(d) => s.extend(d.x()),
+                Kind::Dense(d) => s.extend(d.x(self.q.as_slice())),
             }
         }
     }
 
     /// Whether every state is finite.
     pub fn is_finite(&self) -> bool {
-        let q = self.q.as_slice();
-        self.units.iter().all(|u| match &u.kind {
-            Kind::Modal(m) => kernel::is_finite(m.q(q)),
-            Kind::Dense(d) => kernel::is_finite(d.x.as_slice()),
-        })
+        kernel::is_finite(self.q.as_slice())
     }
 
     pub fn state_len(&self) -> usize {
@@ -1447,7 +1552,7 @@ impl FastPropagator {
                 }
                 Kind::Dense(d) => {
                     let n = d.n();
-                    d.set_x(&s[off..off + n]);
+                    d.set_x(self.q.as_mut_slice(), &s[off..off + n]);
                     off += n;
                 }
             }
@@ -1466,7 +1571,7 @@ impl FastPropagator {
         for u in &self.units {
             let x = match &u.kind {
                 Kind::Modal(m) => m.physical(self.q.as_slice(), &feeder_state(m, &xt)),
-                Kind::Dense(d) => DVector::from_column_slice(d.x()),
+                Kind::Dense(d) => DVector::from_column_slice(d.x(self.q.as_slice())),
             };
             for (i, &s) in u.states.iter().enumerate() {
                 if !done[s] {
@@ -1576,7 +1681,7 @@ impl FastPropagator {
                     let xf = feeder_state(m, xt);
                     m.set_physical(self.q.as_mut_slice(), &xs, &xf)
                 }
-                Kind::Dense(d) => d.set_x(xs.as_slice()),
+                Kind::Dense(d) => d.set_x(self.q.as_mut_slice(), xs.as_slice()),
             }
         }
         self.refresh_outputs();
@@ -1593,7 +1698,7 @@ impl FastPropagator {
                     let feed = m.feed.as_ref().map_or(0, |f| f.c_feed.len());
                     m.shape.coef_len() + m.shape.state_len() + feed
                 }
-                Kind::Dense(d) => d.steps[0].1.len() + d.c.len() + d.x.len(),
+                Kind::Dense(d) => d.coef_len() + d.c.len() + d.rows(),
             })
             .sum();
         8 * f64s

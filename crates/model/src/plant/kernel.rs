@@ -813,7 +813,7 @@ mod combine_tests {
                 let w: Vec<f64> = (0..nw).map(|j| 0.3 * j as f64 - 0.77).collect();
                 let w2: Vec<f64> = (0..nw2).map(|j| 1.1 - 0.29 * j as f64).collect();
                 let mut out = Packed::zeros(rows);
-                out.fill(f64::NAN);
+                out.as_mut_slice().fill(f64::NAN);
                 let token = isa.token().unwrap();
                 token.run(Combine(cols.as_slice(), &w, &w2, out.as_mut_slice()));
                 for i in 0..rows {

@@ -338,9 +338,6 @@ impl Packed {
     pub(crate) fn as_mut_slice(&mut self) -> &mut [f64] {
         &mut bytemuck::cast_slice_mut::<f64x8, f64>(&mut self.data)[..self.len]
     }
-    pub(crate) fn fill(&mut self, v: f64) {
-        self.as_mut_slice().fill(v);
-    }
 }
 
 /// What a level sustains on this machine, measured with the vector operations the kernels
@@ -470,7 +467,7 @@ mod tests {
             let mut p = Packed::zeros(n);
             assert_eq!(p.as_slice().len(), n);
             assert_eq!(p.as_slice().as_ptr() as usize % 64, 0);
-            p.fill(1.5);
+            p.as_mut_slice().fill(1.5);
             assert!(p.as_slice().iter().all(|&v| v == 1.5));
         }
     }

@@ -113,14 +113,29 @@ struct Modal {
     feed: Option<ModalFeed>,
     shape: kernel::Shape,
     /// Where its coefficients and its modal coordinates start in the propagator's packed
-    /// buffers (doubles).
+    /// buffers (doubles): its own, or its group's when it is lane `lane` of a group.
     coef_at: usize,
     q_at: usize,
+    lane: Option<usize>,
 }
+
+/// A modal unit's coefficients per mode: `mu` and per input `g` (re, im).
+type ModeCoefficients = ((Vec<f64>, Vec<f64>), (Vec<Vec<f64>>, Vec<Vec<f64>>));
 
 impl Modal {
     /// Its packed coefficients for the step `dt`.
     fn coefficients(&self, dt: f64) -> Packed {
+        let ((mu_re, mu_im), (g_re, g_im)) = self.mode_coefficients(dt);
+        kernel::pack(
+            self.shape,
+            (&mu_re, &mu_im),
+            (&g_re, &g_im),
+            (&self.c_re, &self.c_imn),
+        )
+    }
+
+    /// Its coefficients per mode for the step `dt`.
+    fn mode_coefficients(&self, dt: f64) -> ModeCoefficients {
         let m = self.lam.len();
         let ni = self.vinv_b.ncols();
         let (mut mu_re, mut mu_im) = (vec![0.0; m], vec![0.0; m]);
@@ -137,20 +152,30 @@ impl Modal {
                 g_im[i][j] = if real { 0.0 } else { g.im };
             }
         }
-        kernel::pack(
-            self.shape,
-            (&mu_re, &mu_im),
-            (&g_re, &g_im),
-            (&self.c_re, &self.c_imn),
-        )
+        ((mu_re, mu_im), (g_re, g_im))
     }
 
-    /// Its modal coordinates in the propagator's state buffer.
-    fn q<'a>(&self, q: &'a [f64]) -> &'a [f64] {
-        &q[self.q_at..self.q_at + self.shape.state_len()]
+    /// Where mode `j`'s real part is in the propagator's state buffer (its imaginary part
+    /// is a vector further): in its own chunks, lane `j % lanes` of chunk `j / lanes`, or
+    /// in its group's, its lane of row `j`.
+    fn mode_at(&self, j: usize) -> usize {
+        let l = self.shape.lanes;
+        match self.lane {
+            None => self.q_at + 2 * (j / l) * l + j % l,
+            Some(lane) => self.q_at + 2 * j * l + lane,
+        }
     }
-    fn q_mut<'a>(&self, q: &'a mut [f64]) -> &'a mut [f64] {
-        &mut q[self.q_at..self.q_at + self.shape.state_len()]
+
+    /// Its modes in order: (re, im).
+    fn modes<'a>(&'a self, q: &'a [f64]) -> impl Iterator<Item = (f64, f64)> + 'a {
+        let l = self.shape.lanes;
+        (0..self.lam.len()).map(move |j| (q[self.mode_at(j)], q[self.mode_at(j) + l]))
+    }
+
+    fn set_mode(&self, q: &mut [f64], j: usize, re: f64, im: f64) {
+        let at = self.mode_at(j);
+        q[at] = re;
+        q[at + self.shape.lanes] = im;
     }
 
     /// Block-diagonal union of modal blocks without inputs, outputs and feeders.
@@ -181,6 +206,7 @@ impl Modal {
             shape,
             coef_at: 0,
             q_at: 0,
+            lane: None,
         }
     }
 
@@ -196,7 +222,7 @@ impl Modal {
     fn physical(&self, q: &[f64], xf: &DVector<f64>) -> DVector<f64> {
         let n = self.v.nrows();
         let mut x = DVector::zeros(n);
-        for (j, (re, im)) in kernel::modes(self.shape, self.q(q)).enumerate() {
+        for (j, (re, im)) in self.modes(q).enumerate() {
             let q = Complex64::new(re, im) + self.feed_term(j, xf);
             for i in 0..n {
                 x[i] += self.weight[j] * (self.v[(i, j)] * q).re;
@@ -205,19 +231,155 @@ impl Modal {
         x
     }
 
-    /// Writes the modal coordinates of the states `x` (and the feeder's `xf`) into `q`.
+    /// Writes the modal coordinates of the states `x` (and the feeder's `xf`) into `q`
+    /// (whose padding the caller zeroes).
     fn set_physical(&self, q: &mut [f64], x: &DVector<f64>, xf: &DVector<f64>) {
-        let q = self.q_mut(q);
-        q.fill(0.0);
         for j in 0..self.lam.len() {
             let z: Complex64 = (0..x.len())
                 .map(|i| self.vinv[(j, i)] * x[i])
                 .sum::<Complex64>()
                 - self.feed_term(j, xf);
             let im = if self.lam[j].im == 0.0 { 0.0 } else { z.im };
-            kernel::set(self.shape, q, j, z.re, im);
+            self.set_mode(q, j, z.re, im);
         }
     }
+}
+
+/// Most feeder states of a unit in a group (the rig's speaker units have 7).
+const MAX_LANE_FEED: usize = 16;
+/// An input slot no channel feeds: the pattern input kept zero after the others.
+const NO_CHANNEL: usize = N_PIN;
+/// An output lane no unit owns.
+const NO_OUTPUT: usize = usize::MAX;
+
+/// Same-shape modal units (the rig's tube units) stepped together, one unit per lane of the
+/// vectors and one row of vectors per mode ([`kernel::step_lanes`]): one pass over the rows
+/// for all of them, their output sums in the lanes (no sum across the lanes per unit).
+#[derive(Clone, Debug)]
+struct Group {
+    /// The member units, in lane order.
+    members: Vec<usize>,
+    /// Per member, the position among its inputs of each input slot's channel (the slots
+    /// by kind: voltage, noise and excess pattern, so that an input that is zero in every
+    /// unit, as the voltage and the excess often are, is skipped for the group).
+    slots: Vec<[Option<usize>; kernel::LANE_IN]>,
+    modes: usize,
+    /// Feeder states per member.
+    nf: usize,
+    coef_at: usize,
+    q_at: usize,
+    /// Where its feeders' states start in the feeder states in the lanes.
+    x_at: usize,
+}
+
+impl Group {
+    /// Doubles of its coefficients ([`kernel::lane_vectors`]).
+    fn coef_len(&self, lanes: usize) -> usize {
+        kernel::lane_vectors(self.modes, self.nf) * lanes
+    }
+    fn state_len(&self, lanes: usize) -> usize {
+        2 * self.modes * lanes
+    }
+
+    /// Writes its coefficients for the step `dt` into the step's stream `data`.
+    fn pack(&self, units: &[Unit], dt: f64, lanes: usize, data: &mut [f64]) {
+        let (modes, nf) = (self.modes, self.nf);
+        let data = &mut data[self.coef_at..self.coef_at + self.coef_len(lanes)];
+        for (l, (&ui, slots)) in self.members.iter().zip(&self.slots).enumerate() {
+            let Kind::Modal(m) = &units[ui].kind else {
+                unreachable!("groups are modal")
+            };
+            let ((mu_re, mu_im), (g_re, g_im)) = m.mode_coefficients(dt);
+            for j in 0..m.lam.len() {
+                let mut put = |slot: usize, v: f64| {
+                    data[kernel::lane_slot(modes, j, slot) * lanes + l] = v;
+                };
+                put(0, mu_re[j]);
+                put(1, mu_im[j]);
+                for (sl, k) in slots.iter().enumerate() {
+                    if let Some(k) = *k {
+                        put(2 + 2 * sl, g_re[k][j]);
+                        put(3 + 2 * sl, g_im[k][j]);
+                    }
+                }
+                for r in 0..kernel::LANE_OUT {
+                    put(2 + 2 * kernel::LANE_IN + 2 * r, m.c_re[r][j]);
+                    put(3 + 2 * kernel::LANE_IN + 2 * r, m.c_imn[r][j]);
+                }
+            }
+            let Some(f) = &m.feed else { continue };
+            let rows_f = f.c_feed.len() / kernel::LANE_OUT;
+            for r in 0..kernel::LANE_OUT {
+                for i in 0..f.states.len() {
+                    let at = kernel::lane_feed_slot(modes, nf, r, i);
+                    data[at * lanes + l] = f.c_feed.as_slice()[r * rows_f + i];
+                }
+            }
+        }
+    }
+}
+
+/// The input slot (by kind) of pattern input channel `c`.
+fn input_slot(c: usize) -> usize {
+    if c < PIN_N {
+        0
+    } else if c < PIN_D {
+        1
+    } else {
+        2
+    }
+}
+
+/// Groups of up to `lanes` modal units with two outputs, at most one input of each kind and
+/// at most [`MAX_LANE_FEED`] feeder states, in unit order. A group's rows are its longest
+/// member's modes: a shorter member's extra rows, and the lanes of a group not filled, have
+/// zero coefficients (their states stay zero and add zero). A last group less than half
+/// full is not formed (its padding would cost more than its units' own passes).
+fn lane_groups(units: &[Unit], lanes: usize) -> Vec<Group> {
+    let mut groups = Vec::new();
+    let mut open = Group {
+        members: Vec::new(),
+        slots: Vec::new(),
+        modes: 0,
+        nf: 0,
+        coef_at: 0,
+        q_at: 0,
+        x_at: 0,
+    };
+    for (i, u) in units.iter().enumerate() {
+        let Kind::Modal(m) = &u.kind else { continue };
+        let nf = m.feed.as_ref().map_or(0, |f| f.states.len());
+        let mut slots = [None; kernel::LANE_IN];
+        let mut fits = u.inputs.len() <= kernel::LANE_IN
+            && u.outputs.len() == kernel::LANE_OUT
+            && nf <= MAX_LANE_FEED;
+        for (k, &c) in u.inputs.iter().enumerate() {
+            let s = input_slot(c);
+            fits &= slots[s].is_none();
+            slots[s] = Some(k);
+        }
+        if !fits {
+            continue;
+        }
+        open.members.push(i);
+        open.slots.push(slots);
+        open.modes = open.modes.max(m.lam.len());
+        open.nf = open.nf.max(nf);
+        if open.members.len() == lanes {
+            let next = Group {
+                members: Vec::new(),
+                slots: Vec::new(),
+                ..open
+            };
+            groups.push(std::mem::replace(&mut open, next));
+            open.modes = 0;
+            open.nf = 0;
+        }
+    }
+    if 2 * open.members.len() >= lanes {
+        groups.push(open);
+    }
+    groups
 }
 
 /// A unit's part of the step's pass, as offsets into the propagator's buffers. The pass
@@ -241,9 +403,20 @@ enum TaskKind {
         shape: kernel::Shape,
         feed: Option<FeedAt>,
     },
+    /// A dense unit; `dests` (a range of `io`) are the lanes of the groups' feeder states
+    /// it feeds.
     Dense {
         n: usize,
         rows: usize,
+        dests: (usize, usize),
+    },
+    /// A group: its inputs are `LANE_IN` x lanes channels (slot-major, [`NO_CHANNEL`] where
+    /// a member has none), its outputs `LANE_OUT` x lanes ([`NO_OUTPUT`] in a lane without a
+    /// member), and its feeders' states are in the lanes at `x_at` of the feeder states.
+    Group {
+        modes: usize,
+        nf: usize,
+        x_at: usize,
     },
 }
 
@@ -270,55 +443,148 @@ impl Task {
     }
 }
 
-/// The units' tasks and their input and output channels (laid out already).
-fn schedule(units: &[Unit]) -> (Vec<Task>, Vec<usize>) {
+/// The units' tasks and their input and output channels (laid out already; a group's task
+/// in the place of its first member).
+fn schedule(units: &[Unit], groups: &[Group], lanes: usize) -> (Vec<Task>, Vec<usize>) {
     let mut io = Vec::new();
-    let mut range = |v: &[usize]| {
-        io.extend_from_slice(v);
-        (io.len() - v.len(), v.len())
+    let mut tasks = Vec::new();
+    let feeder_x = |m: &Modal, q_at: usize| {
+        m.feed.as_ref().map(|f| {
+            let Kind::Dense(d) = &units[f.unit].kind else {
+                unreachable!("feeders are dense")
+            };
+            assert!(d.x_at + d.rows() <= q_at, "feeders come first");
+            d
+        })
     };
-    let tasks = units
-        .iter()
-        .map(|u| {
-            let (inputs, outputs) = (range(&u.inputs), range(&u.outputs));
-            let (coef_at, q_at, kind) = match &u.kind {
-                Kind::Modal(m) => {
-                    let feed = m.feed.as_ref().map(|f| {
-                        let Kind::Dense(d) = &units[f.unit].kind else {
-                            unreachable!("feeders are dense")
-                        };
-                        assert!(d.x_at + d.rows() <= m.q_at, "feeders come first");
-                        FeedAt {
-                            c_at: f.c_at,
-                            c_len: f.c_feed.len(),
-                            x_at: d.x_at,
-                            x_len: d.rows(),
-                        }
-                    });
-                    let kind = TaskKind::Modal {
+    // A lane without a member has no channels.
+    let pad = |io: &mut Vec<usize>, g: &Group, none: usize| {
+        io.extend(std::iter::repeat_n(none, lanes - g.members.len()))
+    };
+    for (i, u) in units.iter().enumerate() {
+        let in_group = groups.iter().find(|g| g.members.contains(&i));
+        let task = match (&u.kind, in_group) {
+            (Kind::Modal(_), Some(g)) if g.members[0] != i => continue,
+            (Kind::Modal(_), Some(g)) => {
+                let at = io.len();
+                for s in 0..kernel::LANE_IN {
+                    for (&ui, slots) in g.members.iter().zip(&g.slots) {
+                        io.push(slots[s].map_or(NO_CHANNEL, |k| units[ui].inputs[k]));
+                    }
+                    pad(&mut io, g, NO_CHANNEL);
+                }
+                let inputs = (at, kernel::LANE_IN * lanes);
+                let at = io.len();
+                for r in 0..kernel::LANE_OUT {
+                    io.extend(g.members.iter().map(|&ui| units[ui].outputs[r]));
+                    pad(&mut io, g, NO_OUTPUT);
+                }
+                let outputs = (at, kernel::LANE_OUT * lanes);
+                for &ui in &g.members {
+                    let Kind::Modal(m) = &units[ui].kind else {
+                        unreachable!("groups are modal")
+                    };
+                    feeder_x(m, g.q_at);
+                }
+                Task {
+                    inputs,
+                    outputs,
+                    coef_at: g.coef_at,
+                    q_at: g.q_at,
+                    kind: TaskKind::Group {
+                        modes: g.modes,
+                        nf: g.nf,
+                        x_at: g.x_at,
+                    },
+                }
+            }
+            (Kind::Modal(m), None) => {
+                let feed = m.feed.as_ref().map(|f| {
+                    let d = feeder_x(m, m.q_at).expect("fed");
+                    FeedAt {
+                        c_at: f.c_at,
+                        c_len: f.c_feed.len(),
+                        x_at: d.x_at,
+                        x_len: d.rows(),
+                    }
+                });
+                let (inputs, outputs) = (io.len(), io.len() + u.inputs.len());
+                io.extend(&u.inputs);
+                io.extend(&u.outputs);
+                Task {
+                    inputs: (inputs, u.inputs.len()),
+                    outputs: (outputs, u.outputs.len()),
+                    coef_at: m.coef_at,
+                    q_at: m.q_at,
+                    kind: TaskKind::Modal {
                         shape: m.shape,
                         feed,
-                    };
-                    (m.coef_at, m.q_at, kind)
+                    },
                 }
-                Kind::Dense(d) => {
-                    let kind = TaskKind::Dense {
+            }
+            (Kind::Dense(d), _) => {
+                let (inputs, outputs) = (io.len(), io.len() + u.inputs.len());
+                io.extend(&u.inputs);
+                io.extend(&u.outputs);
+                // The lanes it feeds: where its state goes in the groups' feeder states.
+                let dests = io.len();
+                for g in groups {
+                    for (l, &ui) in g.members.iter().enumerate() {
+                        if let Kind::Modal(m) = &units[ui].kind {
+                            if m.feed.as_ref().is_some_and(|f| f.unit == i) {
+                                io.push(g.x_at + l);
+                            }
+                        }
+                    }
+                }
+                Task {
+                    inputs: (inputs, u.inputs.len()),
+                    outputs: (outputs, u.outputs.len()),
+                    coef_at: d.coef_at,
+                    q_at: d.x_at,
+                    kind: TaskKind::Dense {
                         n: d.n(),
                         rows: d.rows(),
-                    };
-                    (d.coef_at, d.x_at, kind)
+                        dests: (dests, io.len() - dests),
+                    },
                 }
-            };
-            Task {
-                inputs,
-                outputs,
-                coef_at,
-                q_at,
-                kind,
             }
-        })
-        .collect();
+        };
+        tasks.push(task);
+    }
     (tasks, io)
+}
+
+/// Twelve doubles and their padding in vector-aligned storage (a transform's result).
+#[repr(C, align(64))]
+struct Row([f64; 16]);
+
+impl Row {
+    fn zero() -> Row {
+        Row([0.0; 16])
+    }
+}
+
+/// One vector's doubles (the widest level's), aligned for a vector load.
+#[repr(C, align(64))]
+struct Lanes([f64; 8]);
+
+impl Lanes {
+    fn zero() -> Lanes {
+        Lanes([0.0; 8])
+    }
+}
+
+/// Writes a dense unit's state `x` into the groups' feeder states `lane_x`, at each of its
+/// lanes `dests` (state `i` of lane `d` at `d + i lanes`: a group reads vector `i` as
+/// state `i` of every lane's feeder).
+#[inline(always)]
+fn scatter_feeder(x: &[f64], dests: &[usize], lanes: usize, lane_x: &mut [f64]) {
+    for &d in dests {
+        for (i, &v) in x.iter().enumerate() {
+            lane_x[d + i * lanes] = v;
+        }
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -525,11 +791,16 @@ pub struct UnitInfo {
 #[derive(Clone, Debug)]
 pub struct FastPropagator {
     units: Vec<Unit>,
+    /// Units stepped together in the lanes.
+    groups: Vec<Group>,
     /// The units as the step's pass reads them, and their input and output channels.
     tasks: Vec<Task>,
     io: Vec<usize>,
     /// A unit's inputs (scratch of the step).
     u_unit: [f64; N_PIN],
+    /// The groups' feeder states in the lanes, written by the feeders' steps (the lanes
+    /// without a fed member stay zero).
+    lane_x: Packed,
     /// Doubles of a step's coefficients.
     coef_len: usize,
     /// Per step length (the nominal one first, at most [`CACHE`]), the packed coefficients
@@ -557,7 +828,8 @@ pub struct FastPropagator {
     pat_cols: Packed,
     /// Physical inputs `[v (6), n (12), d (12)]` and their patterns.
     u_phys: [f64; N_PIN],
-    u_pat: [f64; N_PIN],
+    /// (and a zero, [`NO_CHANNEL`]).
+    u_pat: [f64; N_PIN + 1],
     /// Pattern outputs of the current state (no feedthrough).
     y_pat: [f64; N_POUT],
     /// Direct feedthrough of `p` and of `u_us` ([`feedthrough`]).
@@ -587,16 +859,6 @@ struct Prepared {
     noise: [u64; N_TUBES],
     u_sat: u64,
     u_us: [f64; N_TUBES],
-}
-
-/// Twelve doubles and their padding in vector-aligned storage (a transform's result).
-#[repr(C, align(64))]
-struct Row([f64; 16]);
-
-impl Row {
-    fn zero() -> Row {
-        Row([0.0; 16])
-    }
 }
 
 /// Doubles per packed column of a pattern transform (12 padded to whole vectors).
@@ -823,10 +1085,30 @@ impl FastPropagator {
         let feed = feedthrough(ss, &in_idx, &out_idx)?;
         let (feeders, specs) = unit_partition(net, &at)?;
         let (mut units, owner) = Self::units(&at, &b_pat, &c_pat, feeders, specs, simd)?;
-        // The units' places in the packed buffers (in unit order: feeders first).
-        let (mut coef_len, mut q_len, mut max_out) = (0, 0, 0);
-        for u in &mut units {
+        // The units' places in the packed buffers (in unit order: feeders first), a group's
+        // where its first member is.
+        let lanes = isa.lanes();
+        let mut groups = lane_groups(&units, lanes);
+        let (mut coef_len, mut q_len, mut max_out, mut lane_x_len) = (0, 0, 0, 0);
+        for (i, u) in units.iter_mut().enumerate() {
+            let member = groups
+                .iter_mut()
+                .find_map(|g| g.members.iter().position(|&m| m == i).map(|l| (g, l)));
             match &mut u.kind {
+                Kind::Modal(m) if member.is_some() => {
+                    let (g, lane) = member.expect("a member");
+                    if lane == 0 {
+                        g.coef_at = coef_len;
+                        g.q_at = q_len;
+                        g.x_at = lane_x_len;
+                        coef_len += g.coef_len(lanes);
+                        q_len += g.state_len(lanes);
+                        lane_x_len += g.nf * lanes;
+                    }
+                    m.coef_at = g.coef_at;
+                    m.q_at = g.q_at;
+                    m.lane = Some(lane);
+                }
                 Kind::Modal(m) => {
                     m.coef_at = coef_len;
                     m.q_at = q_len;
@@ -846,7 +1128,7 @@ impl FastPropagator {
             }
             max_out = max_out.max(u.outputs.len());
         }
-        let (tasks, io) = schedule(&units);
+        let (tasks, io) = schedule(&units, &groups, lanes);
         let rows = transform_rows(isa);
         let mut tube_cols = Packed::zeros(N_TUBES * rows);
         let mut pat_cols = Packed::zeros(N_TUBES * rows);
@@ -870,9 +1152,11 @@ impl FastPropagator {
             .collect();
         let mut p = FastPropagator {
             units,
+            groups,
             tasks,
             io,
             u_unit: [0.0; N_PIN],
+            lane_x: Packed::zeros(lane_x_len),
             coef_len,
             steps: Vec::new(),
             last: 0,
@@ -885,7 +1169,7 @@ impl FastPropagator {
             tube_cols,
             pat_cols,
             u_phys: [0.0; N_PIN],
-            u_pat: [0.0; N_PIN],
+            u_pat: [0.0; N_PIN + 1],
             y_pat: [0.0; N_POUT],
             feed,
             owner,
@@ -1120,6 +1404,7 @@ impl FastPropagator {
                 shape,
                 coef_at: 0,
                 q_at: 0,
+                lane: None,
             };
             Some(md)
         });
@@ -1293,8 +1578,13 @@ impl FastPropagator {
         }
         let mut coef = Packed::zeros(self.coef_len);
         let data = coef.as_mut_slice();
+        let lanes = self.simd.isa().lanes();
+        for g in &self.groups {
+            g.pack(&self.units, dt, lanes, data);
+        }
         for u in &self.units {
             match &u.kind {
+                Kind::Modal(m) if m.lane.is_some() => {}
                 Kind::Modal(m) => {
                     let c = m.coefficients(dt);
                     data[m.coef_at..m.coef_at + c.len()].copy_from_slice(c.as_slice());
@@ -1333,8 +1623,9 @@ impl FastPropagator {
         struct Run<'a> {
             tasks: &'a [Task],
             io: &'a [usize],
-            u_pat: &'a [f64; N_PIN],
+            u_pat: &'a [f64; N_PIN + 1],
             u_unit: &'a mut [f64; N_PIN],
+            lane_x: &'a mut [f64],
             coef: &'a [f64],
             q0: &'a [f64],
             q: &'a mut [f64],
@@ -1360,9 +1651,12 @@ impl FastPropagator {
                     };
                     let task = &self.tasks[i];
                     let (at, ni) = task.inputs;
-                    let u = &mut self.u_unit[..ni];
-                    for (u, &c) in u.iter_mut().zip(&self.io[at..at + ni]) {
-                        *u = self.u_pat[c];
+                    // A unit's inputs (a group gathers its own).
+                    let u = &mut self.u_unit[..ni.min(N_PIN)];
+                    if !matches!(task.kind, TaskKind::Group { .. }) {
+                        for (u, &c) in u.iter_mut().zip(&self.io[at..at + ni]) {
+                            *u = self.u_pat[c];
+                        }
                     }
                     // The states before the unit's own (its feeder's among them), and its own.
                     let (head, q) = self.q.split_at_mut(task.q_at);
@@ -1388,7 +1682,7 @@ impl FastPropagator {
                                 nan = kernel::add_times_zero(o, q, nan);
                             }
                         }
-                        TaskKind::Dense { n, rows } => {
+                        TaskKind::Dense { n, rows, dests } => {
                             // `x <- Phi x + Gamma u`, column by column.
                             let cols = (n + ni) * rows;
                             let x = &mut q[..rows];
@@ -1400,6 +1694,49 @@ impl FastPropagator {
                                 x,
                             );
                             nan = kernel::add_times_zero(o, x, nan);
+                            let dests = &self.io[dests.0..dests.0 + dests.1];
+                            scatter_feeder(&x[..n], dests, O::LANES, self.lane_x);
+                        }
+                        TaskKind::Group { modes, nf, x_at } => {
+                            let lanes = O::LANES;
+                            let mut lane = Lanes::zero();
+                            // The inputs per slot in the lanes; a slot is skipped if it is
+                            // zero in every lane.
+                            let (mut u, mut mask) = ([o.splat(0.0); kernel::LANE_IN], 0);
+                            let chans = &self.io[at..at + kernel::LANE_IN * lanes];
+                            for (s, chans) in chans.chunks_exact(lanes).enumerate() {
+                                let mut any = false;
+                                for (v, &c) in lane.0.iter_mut().zip(chans) {
+                                    *v = self.u_pat[c];
+                                    any |= *v != 0.0;
+                                }
+                                if any {
+                                    mask |= 1 << s;
+                                    u[s] = O::vectors(&lane.0[..lanes])[0];
+                                }
+                            }
+                            let x = O::vectors(&self.lane_x[x_at..x_at + nf * lanes]);
+                            let n = kernel::lane_vectors(modes, nf) * lanes;
+                            let len = 2 * modes * lanes;
+                            let y = kernel::step_lanes(
+                                o,
+                                modes,
+                                &self.coef[task.coef_at..task.coef_at + n],
+                                &u,
+                                mask,
+                                &self.q0[task.q_at..task.q_at + len],
+                                &mut q[..len],
+                                x,
+                            );
+                            let (at, no) = task.outputs;
+                            let outs = &self.io[at..at + no];
+                            for (y, outs) in y.iter().zip(outs.chunks_exact(lanes)) {
+                                for (&v, &c) in O::lanes(y).iter().zip(outs) {
+                                    if c != NO_OUTPUT {
+                                        self.y_pat[c] = v;
+                                    }
+                                }
+                            }
                         }
                     }
                 }
@@ -1411,6 +1748,7 @@ impl FastPropagator {
             io: &self.io,
             u_pat: &self.u_pat,
             u_unit: &mut self.u_unit,
+            lane_x: self.lane_x.as_mut_slice(),
             coef: self.steps[k].1.as_slice(),
             q0: self.q_prev.as_slice(),
             q: self.q.as_mut_slice(),
@@ -1462,6 +1800,7 @@ impl FastPropagator {
             io: &'a [usize],
             coef: &'a [f64],
             q: &'a [f64],
+            lane_x: &'a mut [f64],
             y_pat: &'a mut [f64; N_POUT],
             y_unit: &'a mut [f64],
         }
@@ -1469,16 +1808,44 @@ impl FastPropagator {
             type Output = ();
             #[inline(always)]
             fn run<O: Ops>(self, o: O) {
+                // The feeders come first: their states are in the lanes before a group reads
+                // them.
                 for task in self.tasks {
-                    if let TaskKind::Modal { shape, .. } = task.kind {
-                        let y = &mut self.y_unit[..shape.outputs];
-                        let (head, q) = self.q.split_at(task.q_at);
-                        let coef = &self.coef[task.coef_at..task.coef_at + shape.coef_len()];
-                        let feed = task.feed(self.coef, head);
-                        kernel::outputs_with(o, shape, coef, &q[..shape.state_len()], feed, y);
-                        let (at, no) = task.outputs;
-                        for (&c, &v) in self.io[at..at + no].iter().zip(y.iter()) {
-                            self.y_pat[c] = v;
+                    let (head, q) = self.q.split_at(task.q_at);
+                    let (at, no) = task.outputs;
+                    match task.kind {
+                        TaskKind::Modal { shape, .. } => {
+                            let y = &mut self.y_unit[..shape.outputs];
+                            let coef = &self.coef[task.coef_at..task.coef_at + shape.coef_len()];
+                            let feed = task.feed(self.coef, head);
+                            kernel::outputs_with(o, shape, coef, &q[..shape.state_len()], feed, y);
+                            for (&c, &v) in self.io[at..at + no].iter().zip(y.iter()) {
+                                self.y_pat[c] = v;
+                            }
+                        }
+                        TaskKind::Group { modes, nf, x_at } => {
+                            let lanes = O::LANES;
+                            let x = O::vectors(&self.lane_x[x_at..x_at + nf * lanes]);
+                            let n = kernel::lane_vectors(modes, nf) * lanes;
+                            let y = kernel::outputs_lanes(
+                                o,
+                                modes,
+                                &self.coef[task.coef_at..task.coef_at + n],
+                                &q[..2 * modes * lanes],
+                                x,
+                            );
+                            let outs = &self.io[at..at + no];
+                            for (y, outs) in y.iter().zip(outs.chunks_exact(lanes)) {
+                                for (&v, &c) in O::lanes(y).iter().zip(outs) {
+                                    if c != NO_OUTPUT {
+                                        self.y_pat[c] = v;
+                                    }
+                                }
+                            }
+                        }
+                        TaskKind::Dense { n, dests, .. } => {
+                            let dests = &self.io[dests.0..dests.0 + dests.1];
+                            scatter_feeder(&q[..n], dests, O::LANES, self.lane_x);
                         }
                     }
                 }
@@ -1490,6 +1857,7 @@ impl FastPropagator {
             io: &self.io,
             coef: self.steps[0].1.as_slice(),
             q: self.q.as_slice(),
+            lane_x: self.lane_x.as_mut_slice(),
             y_pat: &mut self.y_pat,
             y_unit: &mut self.y_unit,
         });
@@ -1509,7 +1877,7 @@ impl FastPropagator {
         for u in &self.units {
             match &u.kind {
                 Kind::Modal(m) => {
-                    for (re, im) in kernel::modes(m.shape, m.q(self.q.as_slice())) {
+                    for (re, im) in m.modes(self.q.as_slice()) {
                         s.push(re);
                         s.push(im);
                     }
@@ -1538,15 +1906,15 @@ impl FastPropagator {
         }
         self.undoable = false;
         self.prepared = None;
+        // Zero the padding too (a non-finite input of a failed step reaches it).
+        self.q.as_mut_slice().fill(0.0);
         let mut off = 0;
-        for u in &mut self.units {
-            match &mut u.kind {
+        for u in &self.units {
+            match &u.kind {
                 Kind::Modal(m) => {
-                    // Zero the padding too (a non-finite input of a failed step reaches it).
-                    let q = m.q_mut(self.q.as_mut_slice());
-                    q.fill(0.0);
+                    let q = self.q.as_mut_slice();
                     for j in 0..m.lam.len() {
-                        kernel::set(m.shape, q, j, s[off + 2 * j], s[off + 2 * j + 1]);
+                        m.set_mode(q, j, s[off + 2 * j], s[off + 2 * j + 1]);
                     }
                     off += 2 * m.lam.len();
                 }
@@ -1674,6 +2042,8 @@ impl FastPropagator {
     pub(crate) fn set_symmetry_state(&mut self, xt: &DVector<f64>) {
         self.undoable = false;
         self.prepared = None;
+        // Zero the padding (a non-finite input of a failed step reaches it).
+        self.q.as_mut_slice().fill(0.0);
         for u in &mut self.units {
             let xs = DVector::from_iterator(u.states.len(), u.states.iter().map(|&s| xt[s]));
             match &mut u.kind {
@@ -1688,20 +2058,18 @@ impl FastPropagator {
     }
 
     /// Bytes one internal step must read: every unit's coefficients and state (modal: the
-    /// packed coefficient and state vectors and the feeder rows; dense: Phi, Gamma, C, x).
+    /// packed coefficient and state vectors and the feeder rows; dense: Phi, Gamma, C, x):
+    /// the step's coefficient stream, the state buffer and the dense units' output rows.
     pub fn bytes_per_step(&self) -> usize {
-        let f64s: usize = self
+        let dense_c: usize = self
             .units
             .iter()
             .map(|u| match &u.kind {
-                Kind::Modal(m) => {
-                    let feed = m.feed.as_ref().map_or(0, |f| f.c_feed.len());
-                    m.shape.coef_len() + m.shape.state_len() + feed
-                }
-                Kind::Dense(d) => d.coef_len() + d.c.len() + d.rows(),
+                Kind::Modal(_) => 0,
+                Kind::Dense(d) => d.c.len(),
             })
             .sum();
-        8 * f64s
+        8 * (self.coef_len + self.q.len() + dense_c)
     }
 
     /// Operation count of one step with `active` inputs per unit among those it has: the

@@ -128,6 +128,7 @@ pub fn get(shape: Shape, q: &Packed, j: usize) -> (f64, f64) {
 }
 
 /// The modes of a packed state in order: (re, im).
+#[cfg(test)]
 pub fn modes(shape: Shape, q: &[f64]) -> impl Iterator<Item = (f64, f64)> + '_ {
     let l = shape.lanes;
     q.chunks_exact(2 * l)
@@ -136,6 +137,7 @@ pub fn modes(shape: Shape, q: &[f64]) -> impl Iterator<Item = (f64, f64)> + '_ {
 }
 
 /// Sets mode `j` of a packed state.
+#[cfg(test)]
 pub fn set(shape: Shape, q: &mut [f64], j: usize, re: f64, im: f64) {
     let l = shape.lanes;
     let at = 2 * (j / l) * l + j % l;
@@ -397,8 +399,12 @@ pub(crate) fn outputs_with<O: Ops>(
 /// accumulators `acc`, one after the other).
 #[inline(always)]
 fn add_feed<O: Ops>(o: O, acc: &mut [O::V], c: &[f64], x: &[f64]) {
-    let x = O::vectors(x);
-    let c = O::vectors(c);
+    add_feed_vectors(o, acc, O::vectors(c), O::vectors(x))
+}
+
+/// [`add_feed`] over vectors.
+#[inline(always)]
+fn add_feed_vectors<O: Ops>(o: O, acc: &mut [O::V], c: &[O::V], x: &[O::V]) {
     let nx = x.len();
     for (j, &xj) in x.iter().enumerate() {
         for (r, a) in acc.iter_mut().enumerate() {
@@ -501,6 +507,25 @@ fn step_fixed<O: Ops, const NI: usize, const NO: usize, const S: usize, const MA
     feed: Option<Feed>,
     y: &mut [f64; NO],
 ) {
+    let mut acc = step_rows::<O, NI, NO, S, MASK>(o, coef, u, q0, q);
+    if let Some(f) = feed {
+        add_feed(o, &mut acc, f.c, f.x);
+    }
+    for r in 0..NO {
+        y[r] = o.sum(acc[r]);
+    }
+}
+
+/// The chunk loop of [`step_fixed`] (and of [`step_lanes`], whose rows are modes): steps
+/// the chunks and returns the output rows' sums in the lanes.
+#[inline(always)]
+fn step_rows<O: Ops, const NI: usize, const NO: usize, const S: usize, const MASK: usize>(
+    o: O,
+    coef: &[O::V],
+    u: &[O::V; MAX_FIXED_IN],
+    q0: &[O::V],
+    q: &mut [O::V],
+) -> [O::V; NO] {
     debug_assert_eq!(S, 2 + 2 * NI + 2 * NO);
     let mut acc = [o.splat(0.0); NO];
     // Index loops (iterator adapters are not always inlined in the propagator's large pass)
@@ -531,12 +556,141 @@ fn step_fixed<O: Ops, const NI: usize, const NO: usize, const S: usize, const MA
             acc[r] = o.add(acc[r], row(o, k[at], k[at + 1], nr, ni));
         }
     }
-    if let Some(f) = feed {
-        add_feed(o, &mut acc, f.c, f.x);
+    acc
+}
+
+/// Inputs and outputs of a group in the lanes ([`step_lanes`]).
+pub(crate) const LANE_IN: usize = 3;
+pub(crate) const LANE_OUT: usize = 2;
+/// A group's coefficient vectors per mode without the inputs': `mu`, then the output rows'
+/// `c_re`, `c_imn`.
+const LANE_BASE: usize = 2 + 2 * LANE_OUT;
+
+/// Coefficient vectors of a group of `modes` rows and `nf` feeder states: a block of the
+/// modes' [`LANE_BASE`] vectors, then one block per input slot (`g_re`, `g_im` per mode),
+/// then the feeder rows (per output row one vector per feeder state). An input that is zero
+/// in every lane skips its block, so the step does not read it at all (in the linear regime
+/// only the noise slot is active: two thirds of the stream).
+pub(crate) fn lane_vectors(modes: usize, nf: usize) -> usize {
+    modes * (LANE_BASE + 2 * LANE_IN) + LANE_OUT * nf
+}
+
+/// Where coefficient `slot` of mode `j` is among a group's [`lane_vectors`]: slots 0, 1 are
+/// `mu` (re, im), `2 + 2 i`, `3 + 2 i` input `i`'s `g` and `2 + 2 LANE_IN + 2 r`, `+ 1` output
+/// row `r`'s `c`.
+pub(crate) fn lane_slot(modes: usize, j: usize, slot: usize) -> usize {
+    const C: usize = 2 + 2 * LANE_IN;
+    match slot {
+        0 | 1 => j * LANE_BASE + slot,
+        s if s < C => modes * LANE_BASE + ((s - 2) / 2) * 2 * modes + 2 * j + s % 2,
+        s => j * LANE_BASE + 2 + (s - C),
     }
-    for r in 0..NO {
-        y[r] = o.sum(acc[r]);
+}
+
+/// The vector of output row `r`'s feeder coefficient for feeder state `i`.
+pub(crate) fn lane_feed_slot(modes: usize, nf: usize, r: usize, i: usize) -> usize {
+    modes * (LANE_BASE + 2 * LANE_IN) + r * nf + i
+}
+
+/// Steps a group of units held in the lanes (lane `l` is unit `l`, one chunk per mode, so
+/// each lane's output sums run over its modes in order and need no sum across the lanes):
+/// the expressions of [`step_fixed`] with per-lane inputs `u` (those in `mask` active in
+/// some lane), then the feeder terms from the feeders' states in the lanes (`x`, one vector
+/// per feeder state). Returns the output rows in the lanes.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn step_lanes<O: Ops>(
+    o: O,
+    modes: usize,
+    coef: &[f64],
+    u: &[O::V; LANE_IN],
+    mask: usize,
+    q0: &[f64],
+    q: &mut [f64],
+    x: &[O::V],
+) -> [O::V; LANE_OUT] {
+    let coef = O::vectors(coef);
+    let (base, rest) = coef.split_at(modes * LANE_BASE);
+    let (g, c) = rest.split_at(modes * 2 * LANE_IN);
+    let base = &base.as_chunks::<LANE_BASE>().0[..modes];
+    let g = g.as_chunks::<2>().0;
+    let g = [&g[..modes], &g[modes..2 * modes], &g[2 * modes..3 * modes]];
+    let (q0, q) = (O::vectors(q0), O::vectors_mut(q));
+    let mut acc = match mask {
+        0 => lane_rows::<O, 0>(o, base, g, u, q0, q),
+        1 => lane_rows::<O, 1>(o, base, g, u, q0, q),
+        2 => lane_rows::<O, 2>(o, base, g, u, q0, q),
+        3 => lane_rows::<O, 3>(o, base, g, u, q0, q),
+        4 => lane_rows::<O, 4>(o, base, g, u, q0, q),
+        5 => lane_rows::<O, 5>(o, base, g, u, q0, q),
+        6 => lane_rows::<O, 6>(o, base, g, u, q0, q),
+        _ => lane_rows::<O, 7>(o, base, g, u, q0, q),
+    };
+    add_feed_vectors(o, &mut acc, c, x);
+    acc
+}
+
+/// The rows of [`step_lanes`] with the inputs in `MASK` active.
+#[inline(always)]
+fn lane_rows<O: Ops, const MASK: usize>(
+    o: O,
+    base: &[[O::V; LANE_BASE]],
+    g: [&[[O::V; 2]]; LANE_IN],
+    u: &[O::V; LANE_IN],
+    q0: &[O::V],
+    q: &mut [O::V],
+) -> [O::V; LANE_OUT] {
+    let mut acc = [o.splat(0.0); LANE_OUT];
+    // Index loops over arrays of one mode each, all of the same length: no bounds checks.
+    let (q, _) = q.as_chunks_mut::<2>();
+    let n = q.len().min(base.len());
+    let (q, base, q0) = (&mut q[..n], &base[..n], &q0.as_chunks::<2>().0[..n]);
+    let g = g.map(|g| &g[..n]);
+    for j in 0..n {
+        let k = &base[j];
+        let (xr, xi) = (q0[j][0], q0[j][1]);
+        let (mr, mi) = (k[0], k[1]);
+        let mut nr = o.neg_mul_add(mi, xi, o.mul(mr, xr));
+        let mut ni = o.mul_add(mr, xi, o.mul(mi, xr));
+        for i in 0..LANE_IN {
+            if MASK & (1 << i) != 0 {
+                nr = o.mul_add(g[i][j][0], u[i], nr);
+                ni = o.mul_add(g[i][j][1], u[i], ni);
+            }
+        }
+        q[j] = [nr, ni];
+        for r in 0..LANE_OUT {
+            acc[r] = o.add(acc[r], row(o, k[2 + 2 * r], k[3 + 2 * r], nr, ni));
+        }
     }
+    acc
+}
+
+/// The output rows of a group in the lanes from its state `q` ([`step_lanes`]'s sums).
+#[inline(always)]
+pub(crate) fn outputs_lanes<O: Ops>(
+    o: O,
+    modes: usize,
+    coef: &[f64],
+    q: &[f64],
+    x: &[O::V],
+) -> [O::V; LANE_OUT] {
+    let coef = O::vectors(coef);
+    let (base, rest) = coef.split_at(modes * LANE_BASE);
+    let c = &rest[modes * 2 * LANE_IN..];
+    let base = &base.as_chunks::<LANE_BASE>().0[..modes];
+    let q = &O::vectors(q).as_chunks::<2>().0[..modes];
+    let nx = x.len();
+    let mut out = [o.splat(0.0); LANE_OUT];
+    for (r, out) in out.iter_mut().enumerate() {
+        let mut acc = [o.splat(0.0)];
+        for (k, x) in base.iter().zip(q) {
+            acc[0] = o.add(acc[0], row(o, k[2 + 2 * r], k[3 + 2 * r], x[0], x[1]));
+        }
+        add_feed_vectors(o, &mut acc, &c[r * nx..(r + 1) * nx], x);
+        *out = acc[0];
+    }
+    out
 }
 
 /// Most outputs of the generic fused loop (the rig has 24 pattern outputs); beyond it, the
@@ -832,6 +986,140 @@ mod combine_tests {
                     assert_eq!(got.to_bits(), e.to_bits(), "{isa:?} n {n} row {i}");
                     if i >= n {
                         assert_eq!(got, 0.0, "padding");
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod lane_tests {
+    use super::*;
+    use crate::plant::simd::Kernel;
+
+    fn numbers(n: usize, seed: u64) -> Vec<f64> {
+        let mut s = seed;
+        (0..n)
+            .map(|_| {
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (s >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+            })
+            .collect()
+    }
+
+    fn packed(v: &[f64]) -> Packed {
+        let mut p = Packed::zeros(v.len());
+        p.as_mut_slice().copy_from_slice(v);
+        p
+    }
+
+    fn mul_add(isa: Isa, a: f64, b: f64, c: f64) -> f64 {
+        if isa.fused() {
+            a.mul_add(b, c)
+        } else {
+            a * b + c
+        }
+    }
+
+    /// Runs `step_lanes` and `outputs_lanes` on flat data: (new state, step's outputs,
+    /// outputs of the new state), outputs as `[row][lane]`.
+    struct Lanes<'a> {
+        modes: usize,
+        coef: &'a [f64],
+        u: &'a [Vec<f64>; LANE_IN],
+        q0: &'a [f64],
+        x: &'a [f64],
+    }
+    type Result = (Vec<f64>, Vec<Vec<f64>>, Vec<Vec<f64>>);
+    impl Kernel for Lanes<'_> {
+        type Output = Result;
+        fn run<O: Ops>(self, o: O) -> Result {
+            let mut mask = 0;
+            let mut u = [o.splat(0.0); LANE_IN];
+            for (s, us) in self.u.iter().enumerate() {
+                if us.iter().any(|&v| v != 0.0) {
+                    mask |= 1 << s;
+                    u[s] = O::vectors(&packed(us).as_slice()[..O::LANES])[0];
+                }
+            }
+            let mut q = Packed::zeros(self.q0.len());
+            let (q0, x) = (packed(self.q0), packed(self.x));
+            let y = step_lanes(
+                o,
+                self.modes,
+                packed(self.coef).as_slice(),
+                &u,
+                mask,
+                q0.as_slice(),
+                q.as_mut_slice(),
+                O::vectors(x.as_slice()),
+            );
+            let y2 = outputs_lanes(
+                o,
+                self.modes,
+                packed(self.coef).as_slice(),
+                q.as_slice(),
+                O::vectors(x.as_slice()),
+            );
+            let rows = |y: [O::V; LANE_OUT]| y.iter().map(|v| O::lanes(v).to_vec()).collect();
+            (q.as_slice().to_vec(), rows(y), rows(y2))
+        }
+    }
+
+    /// A group in the lanes, on every level this CPU runs: each lane's new state and
+    /// outputs equal, bit for bit, the scalar expressions of that unit alone (mu q0 + g u for
+    /// the slots active in some lane, the output sum over the modes in order, then the
+    /// feeder terms), lanes whose input is zero take the same expressions, and the outputs of
+    /// the new state reproduce the step's.
+    #[test]
+    fn lane_group_steps_each_lane_as_its_own_unit() {
+        for isa in Isa::available() {
+            let l = isa.lanes();
+            let simd = isa.token().expect("available");
+            for (m, nf) in [(1, 0), (5, 3), (39, 7)] {
+                let n = lane_vectors(m, nf) * l;
+                let coef = numbers(n, 3 + m as u64);
+                let q0 = numbers(2 * m * l, 11);
+                let x = numbers(nf * l, 13);
+                // Slot 0 zero in every lane (skipped), slot 1 all lanes, slot 2 only lane 1.
+                let mut u: [Vec<f64>; LANE_IN] = [vec![0.0; 8], numbers(8, 17), vec![0.0; 8]];
+                u[2][1] = 0.25;
+                let (q, y, y2) = simd.run(Lanes {
+                    modes: m,
+                    coef: &coef,
+                    u: &u,
+                    q0: &q0,
+                    x: &x,
+                });
+                for lane in 0..l {
+                    let k = |j: usize, slot: usize| coef[lane_slot(m, j, slot) * l + lane];
+                    let mut acc = [0.0; LANE_OUT];
+                    for j in 0..m {
+                        let (xr, xi) = (q0[2 * j * l + lane], q0[(2 * j + 1) * l + lane]);
+                        let (mr, mi) = (k(j, 0), k(j, 1));
+                        let mut re = mul_add(isa, -mi, xi, mr * xr);
+                        let mut im = mul_add(isa, mr, xi, mi * xr);
+                        for (s, us) in u.iter().enumerate().skip(1) {
+                            re = mul_add(isa, k(j, 2 + 2 * s), us[lane], re);
+                            im = mul_add(isa, k(j, 3 + 2 * s), us[lane], im);
+                        }
+                        assert_eq!(q[2 * j * l + lane].to_bits(), re.to_bits(), "{isa:?}");
+                        assert_eq!(q[(2 * j + 1) * l + lane].to_bits(), im.to_bits());
+                        for (r, a) in acc.iter_mut().enumerate() {
+                            let c = 2 + 2 * LANE_IN + 2 * r;
+                            *a += mul_add(isa, k(j, c), re, k(j, c + 1) * im);
+                        }
+                    }
+                    for (r, a) in acc.iter_mut().enumerate() {
+                        for i in 0..nf {
+                            let c = coef[lane_feed_slot(m, nf, r, i) * l + lane];
+                            *a = mul_add(isa, c, x[i * l + lane], *a);
+                        }
+                        assert_eq!(y[r][lane].to_bits(), a.to_bits(), "{isa:?} m {m}");
+                        assert_eq!(y2[r][lane].to_bits(), a.to_bits());
                     }
                 }
             }

@@ -22,6 +22,13 @@
 //! output sums in the lanes too (the feeder's state packed like a column of [`combine_with`]),
 //! after the modes, in [`step`] and [`outputs`] alike.
 //!
+//! A group of blocks of one shape (the rig's tube units) is stepped in the lanes instead
+//! ([`step_lanes`]): lane `l` is block `l`, one chunk per mode, so each lane's output sums
+//! run over its modes in order and need no sum across the lanes; the input coefficients lie
+//! in one block per input, so an input that is zero in every lane is not read at all; the
+//! feeders' states arrive in the lanes (vector `i` is state `i` of each lane's feeder).
+//! [`outputs_lanes`] evaluates the same expressions.
+//!
 //! [`combine_with`] is the other inner loop: a linear combination of packed columns (the
 //! dense units' step `Phi x + Gamma u` and the pattern transforms), element-wise in the
 //! lanes, so each element is summed column by column in a fixed order.

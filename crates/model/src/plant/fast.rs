@@ -443,6 +443,15 @@ impl Task {
     }
 }
 
+/// A unit's input and output channels appended to `io`: their ranges.
+fn unit_io(io: &mut Vec<usize>, u: &Unit) -> ((usize, usize), (usize, usize)) {
+    let inputs = (io.len(), u.inputs.len());
+    io.extend(&u.inputs);
+    let outputs = (io.len(), u.outputs.len());
+    io.extend(&u.outputs);
+    (inputs, outputs)
+}
+
 /// The units' tasks and their input and output channels (laid out already; a group's task
 /// in the place of its first member).
 fn schedule(units: &[Unit], groups: &[Group], lanes: usize) -> (Vec<Task>, Vec<usize>) {
@@ -508,12 +517,10 @@ fn schedule(units: &[Unit], groups: &[Group], lanes: usize) -> (Vec<Task>, Vec<u
                         x_len: d.rows(),
                     }
                 });
-                let (inputs, outputs) = (io.len(), io.len() + u.inputs.len());
-                io.extend(&u.inputs);
-                io.extend(&u.outputs);
+                let (inputs, outputs) = unit_io(&mut io, u);
                 Task {
-                    inputs: (inputs, u.inputs.len()),
-                    outputs: (outputs, u.outputs.len()),
+                    inputs,
+                    outputs,
                     coef_at: m.coef_at,
                     q_at: m.q_at,
                     kind: TaskKind::Modal {
@@ -523,9 +530,7 @@ fn schedule(units: &[Unit], groups: &[Group], lanes: usize) -> (Vec<Task>, Vec<u
                 }
             }
             (Kind::Dense(d), _) => {
-                let (inputs, outputs) = (io.len(), io.len() + u.inputs.len());
-                io.extend(&u.inputs);
-                io.extend(&u.outputs);
+                let (inputs, outputs) = unit_io(&mut io, u);
                 // The lanes it feeds: where its state goes in the groups' feeder states.
                 let dests = io.len();
                 for g in groups {
@@ -538,8 +543,8 @@ fn schedule(units: &[Unit], groups: &[Group], lanes: usize) -> (Vec<Task>, Vec<u
                     }
                 }
                 Task {
-                    inputs: (inputs, u.inputs.len()),
-                    outputs: (outputs, u.outputs.len()),
+                    inputs,
+                    outputs,
                     coef_at: d.coef_at,
                     q_at: d.x_at,
                     kind: TaskKind::Dense {

@@ -772,7 +772,7 @@ mod tests {
     use num_complex::Complex64;
 
     /// Deterministic pseudo-random numbers in [-1, 1).
-    fn numbers(n: usize, seed: u64) -> Vec<f64> {
+    pub(super) fn numbers(n: usize, seed: u64) -> Vec<f64> {
         let mut s = seed;
         (0..n)
             .map(|_| {
@@ -785,7 +785,7 @@ mod tests {
     }
 
     /// `a b + c` as the level computes it: one rounding with FMA, two without.
-    fn mul_add(isa: Isa, a: f64, b: f64, c: f64) -> f64 {
+    pub(super) fn mul_add(isa: Isa, a: f64, b: f64, c: f64) -> f64 {
         if isa.fused() {
             a.mul_add(b, c)
         } else {
@@ -1002,33 +1002,14 @@ mod combine_tests {
 
 #[cfg(test)]
 mod lane_tests {
+    use super::tests::{mul_add, numbers};
     use super::*;
     use crate::plant::simd::Kernel;
-
-    fn numbers(n: usize, seed: u64) -> Vec<f64> {
-        let mut s = seed;
-        (0..n)
-            .map(|_| {
-                s = s
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                (s >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-            })
-            .collect()
-    }
 
     fn packed(v: &[f64]) -> Packed {
         let mut p = Packed::zeros(v.len());
         p.as_mut_slice().copy_from_slice(v);
         p
-    }
-
-    fn mul_add(isa: Isa, a: f64, b: f64, c: f64) -> f64 {
-        if isa.fused() {
-            a.mul_add(b, c)
-        } else {
-            a * b + c
-        }
     }
 
     /// Runs `step_lanes` and `outputs_lanes` on flat data: (new state, step's outputs,

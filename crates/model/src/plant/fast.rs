@@ -814,8 +814,8 @@ pub struct FastPropagator {
     /// The index in `steps` of the last step length used.
     last: usize,
     /// Every unit's state (modal coordinates, or a dense unit's padded state), packed one
-    /// block after the other, and the state before the last step (the step writes out of place, so that it can be undone
-    /// by swapping back).
+    /// block after the other, and the state before the last step (the step writes out of
+    /// place, so that it can be undone by swapping back).
     q: Packed,
     q_prev: Packed,
     /// `y_pat` before the last step.

@@ -245,8 +245,6 @@ impl Modal {
     }
 }
 
-/// Most feeder states of a unit in a group (the rig's speaker units have 7).
-const MAX_LANE_FEED: usize = 16;
 /// An input slot no channel feeds: the pattern input kept zero after the others.
 const NO_CHANNEL: usize = N_PIN;
 /// An output lane no unit owns.
@@ -273,6 +271,18 @@ struct Group {
 }
 
 impl Group {
+    fn empty() -> Group {
+        Group {
+            members: Vec::new(),
+            slots: Vec::new(),
+            modes: 0,
+            nf: 0,
+            coef_at: 0,
+            q_at: 0,
+            x_at: 0,
+        }
+    }
+
     /// Doubles of its coefficients ([`kernel::lane_vectors`]).
     fn coef_len(&self, lanes: usize) -> usize {
         kernel::lane_vectors(self.modes, self.nf) * lanes
@@ -330,29 +340,19 @@ fn input_slot(c: usize) -> usize {
     }
 }
 
-/// Groups of up to `lanes` modal units with two outputs, at most one input of each kind and
-/// at most [`MAX_LANE_FEED`] feeder states, in unit order. A group's rows are its longest
+/// Groups of up to `lanes` modal units with two outputs and at most one input of each kind,
+/// in unit order. A group's rows are its longest
 /// member's modes: a shorter member's extra rows, and the lanes of a group not filled, have
 /// zero coefficients (their states stay zero and add zero). A last group less than half
 /// full is not formed (its padding would cost more than its units' own passes).
 fn lane_groups(units: &[Unit], lanes: usize) -> Vec<Group> {
     let mut groups = Vec::new();
-    let mut open = Group {
-        members: Vec::new(),
-        slots: Vec::new(),
-        modes: 0,
-        nf: 0,
-        coef_at: 0,
-        q_at: 0,
-        x_at: 0,
-    };
+    let mut open = Group::empty();
     for (i, u) in units.iter().enumerate() {
         let Kind::Modal(m) = &u.kind else { continue };
         let nf = m.feed.as_ref().map_or(0, |f| f.states.len());
         let mut slots = [None; kernel::LANE_IN];
-        let mut fits = u.inputs.len() <= kernel::LANE_IN
-            && u.outputs.len() == kernel::LANE_OUT
-            && nf <= MAX_LANE_FEED;
+        let mut fits = u.inputs.len() <= kernel::LANE_IN && u.outputs.len() == kernel::LANE_OUT;
         for (k, &c) in u.inputs.iter().enumerate() {
             let s = input_slot(c);
             fits &= slots[s].is_none();
@@ -366,14 +366,7 @@ fn lane_groups(units: &[Unit], lanes: usize) -> Vec<Group> {
         open.modes = open.modes.max(m.lam.len());
         open.nf = open.nf.max(nf);
         if open.members.len() == lanes {
-            let next = Group {
-                members: Vec::new(),
-                slots: Vec::new(),
-                ..open
-            };
-            groups.push(std::mem::replace(&mut open, next));
-            open.modes = 0;
-            open.nf = 0;
+            groups.push(std::mem::replace(&mut open, Group::empty()));
         }
     }
     if 2 * open.members.len() >= lanes {
@@ -560,23 +553,14 @@ fn schedule(units: &[Unit], groups: &[Group], lanes: usize) -> (Vec<Task>, Vec<u
     (tasks, io)
 }
 
-/// Twelve doubles and their padding in vector-aligned storage (a transform's result).
+/// Twelve doubles and their padding in vector-aligned storage (a transform's result, or a
+/// group's inputs in the lanes).
 #[repr(C, align(64))]
 struct Row([f64; 16]);
 
 impl Row {
     fn zero() -> Row {
         Row([0.0; 16])
-    }
-}
-
-/// One vector's doubles (the widest level's), aligned for a vector load.
-#[repr(C, align(64))]
-struct Lanes([f64; 8]);
-
-impl Lanes {
-    fn zero() -> Lanes {
-        Lanes([0.0; 8])
     }
 }
 
@@ -1704,7 +1688,7 @@ impl FastPropagator {
                         }
                         TaskKind::Group { modes, nf, x_at } => {
                             let lanes = O::LANES;
-                            let mut lane = Lanes::zero();
+                            let mut lane = Row::zero();
                             // The inputs per slot in the lanes; a slot is skipped if it is
                             // zero in every lane.
                             let (mut u, mut mask) = ([o.splat(0.0); kernel::LANE_IN], 0);

@@ -238,11 +238,19 @@ fn main() {
         format!("layer overhead {:.2} us", us_step - us_lib),
     );
     // The limit of the formulation on this machine: its operation count at the SIMD
-    // multiply-add peak, or the bytes it must read at the cache bandwidth, whichever is slower
-    // (with every input active: saturated, voltages), for the kernels' instruction set.
-    let flops = lib.flops_per_step(true, true).unwrap_or(0);
-    let bytes = lib.bytes_per_step().unwrap_or(0);
-    let limit = |peak: f64, bw: f64| (flops as f64 / (peak * 1e3)).max(bytes as f64 / (bw * 1e3));
+    // multiply-add peak, or the bytes it must read at the cache bandwidth (over a working set
+    // of that size), whichever is slower, for the kernels' instruction set. Per regime: the
+    // doStep above is linear with the voltages zero (the groups then skip the voltage and
+    // excess coefficients), the saturated step below has every input active.
+    let flops = lib.flops_per_step(false, false).unwrap_or(0);
+    let bytes = lib.bytes_per_step(false, false).unwrap_or(0);
+    let (flops_sat, bytes_sat) = (
+        lib.flops_per_step(true, true).unwrap_or(0),
+        lib.bytes_per_step(true, true).unwrap_or(0),
+    );
+    let limit = |f: usize, b: usize, peak: f64, bw: f64| {
+        (f as f64 / (peak * 1e3)).max(b as f64 / (bw * 1e3))
+    };
     let machine: Vec<(f64, f64)> = levels
         .iter()
         .map(|&i| {
@@ -252,14 +260,14 @@ fn main() {
         })
         .collect();
     let (peak, bw) = machine[at];
-    let limit_us = limit(peak, bw);
+    let limit_us = limit(flops, bytes, peak, bw);
     row(
-        "  minimum flops per step of the formulation (saturated)",
+        "  minimum flops per step of the formulation (linear, v = 0)",
         format!("{flops}"),
         format!("{:.2} GFLOP/s achieved", flops as f64 / (us_step * 1e3)),
     );
     row(
-        "  bytes read per step (coefficients + states)",
+        "  bytes read per step (coefficients, states, transforms)",
         format!("{:.1} kB", bytes as f64 / 1e3),
         format!("{:.1} GB/s achieved", bytes as f64 / (us_step * 1e3)),
     );
@@ -289,7 +297,7 @@ fn main() {
         ),
     );
     for ((&i, &us), &(pk, b)) in levels.iter().zip(&us_levels).zip(&machine) {
-        let own = limit(pk, b);
+        let own = limit(flops, bytes, pk, b);
         row(
             &format!(
                 "    {}: library step; its peak {pk:.0} GFLOP/s, {b:.0} GB/s",
@@ -302,15 +310,16 @@ fn main() {
     // The SSE2 measure of the limit (wide::f64x4 mul + add, the definition before the
     // dispatch), for comparison with earlier tables.
     let (peak_old, bw_old) = (peak_gflops(), read_gbps(bytes));
+    let limit_old = limit(flops, bytes, peak_old, bw_old);
     row(
         "    limit as measured with wide::f64x4 (SSE2, before dispatch)",
-        format!("{:.2} us", limit(peak_old, bw_old)),
+        format!("{limit_old:.2} us"),
         format!(
             "{peak_old:.1} GFLOP/s, {bw_old:.0} GB/s; doStep {:.1}x",
-            us_step / limit(peak_old, bw_old)
+            us_step / limit_old
         ),
     );
-    // The regime the limit describes: every input active (saturated grids, voltages).
+    // Every input active (saturated grids, voltages): its own operations and bytes.
     let volts = [0.1, -0.2, 0.05, 0.3, -0.1, 0.2];
     let mut sat0 = lib.clone();
     for _ in 0..3 * n {
@@ -333,12 +342,19 @@ fn main() {
             .count();
     }
     let us_sat = median_us(runs, n);
+    let bw_sat = throughput::read_gbps(isa, bytes_sat, 3).unwrap();
+    let limit_sat = limit(flops_sat, bytes_sat, peak, bw_sat);
     row(
         "  library step, saturated 3-4 s, v != 0 (all inputs active)",
         format!("{us_sat:.2} us"),
+        format!("{saturated}/200 steps saturated"),
+    );
+    row(
+        "    its flops / bytes; its limit (bandwidth at its size)",
+        format!("{flops_sat} / {:.1} kB", bytes_sat as f64 / 1e3),
         format!(
-            "{:.1}x the limit; {saturated}/200 steps saturated",
-            us_sat / limit_us
+            "{limit_sat:.2} us ({bw_sat:.0} GB/s); step {:.1}x",
+            us_sat / limit_sat
         ),
     );
 
@@ -671,12 +687,12 @@ fn main() {
     })
     .unwrap();
     let (gf, gb) = (
-        gp.flops_per_step(false, true).unwrap_or(0),
-        gp.bytes_per_step().unwrap_or(0),
+        gp.flops_per_step(false, false).unwrap_or(0),
+        gp.bytes_per_step(false, false).unwrap_or(0),
     );
     let (sf, sb) = (
-        lib.flops_per_step(false, true).unwrap_or(0),
-        lib.bytes_per_step().unwrap_or(0),
+        lib.flops_per_step(false, false).unwrap_or(0),
+        lib.bytes_per_step(false, false).unwrap_or(0),
     );
     let build_general = median_us(builds, 1) / 1e6;
     let us_general = median_us(steps, n);
@@ -692,7 +708,7 @@ fn main() {
     );
     row(
         &format!(
-            "  its flops / bytes per step (linear, v != 0; units {:?})",
+            "  its flops / bytes per step (linear, v = 0; units {:?})",
             gp.component_sizes().iter().max()
         ),
         format!("{gf} / {:.1} kB", gb as f64 / 1e3),

@@ -2046,10 +2046,27 @@ impl FastPropagator {
         self.refresh_outputs();
     }
 
-    /// Bytes one internal step must read: every unit's coefficients and state (modal: the
-    /// packed coefficient and state vectors and the feeder rows; dense: Phi, Gamma, C, x):
-    /// the step's coefficient stream, the state buffer and the dense units' output rows.
-    pub fn bytes_per_step(&self) -> usize {
+    /// Bytes one internal step reads with the excess and the voltages active or zero, as
+    /// [`flops_per_step`](Self::flops_per_step) counts its operations: the step's coefficient
+    /// stream (a group skips the block of an input slot that is zero in every lane, so in
+    /// the linear regime it reads only its noise slot's; the other units read all of theirs),
+    /// the state buffer, the groups' feeder states, the dense units' output rows and the
+    /// pattern transforms.
+    pub fn bytes_per_step(&self, with_excess: bool, with_voltage: bool) -> usize {
+        let lanes = self.simd.isa().lanes();
+        let active = [with_voltage, true, with_excess];
+        let skipped: usize = self
+            .groups
+            .iter()
+            .map(|g| {
+                (0..kernel::LANE_IN)
+                    .filter(|&s| !active[s] || g.slots.iter().all(|k| k[s].is_none()))
+                    .count()
+                    * 2
+                    * g.modes
+                    * lanes
+            })
+            .sum();
         let dense_c: usize = self
             .units
             .iter()
@@ -2058,7 +2075,8 @@ impl FastPropagator {
                 Kind::Dense(d) => d.c.len(),
             })
             .sum();
-        8 * (self.coef_len + self.q.len() + dense_c)
+        let transforms = self.tube_cols.len() + self.pat_cols.len();
+        8 * (self.coef_len - skipped + self.q.len() + self.lane_x.len() + dense_c + transforms)
     }
 
     /// Operation count of one step with `active` inputs per unit among those it has: the

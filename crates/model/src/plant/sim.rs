@@ -178,10 +178,11 @@ impl Plant {
         }
     }
 
-    /// Bytes read per internal step by the fast formulation (`None` for the reference).
-    pub fn bytes_per_step(&self) -> Option<usize> {
+    /// Bytes read per internal step by the fast formulation with the excess and the
+    /// voltages active or zero (`None` for the reference).
+    pub fn bytes_per_step(&self, with_excess: bool, with_voltage: bool) -> Option<usize> {
         match &self.engine {
-            Engine::Fast(f) => Some(f.bytes_per_step()),
+            Engine::Fast(f) => Some(f.bytes_per_step(with_excess, with_voltage)),
             Engine::Reference(_) => None,
         }
     }

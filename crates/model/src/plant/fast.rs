@@ -252,7 +252,8 @@ const NO_OUTPUT: usize = usize::MAX;
 
 /// Same-shape modal units (the rig's tube units) stepped together, one unit per lane of the
 /// vectors and one row of vectors per mode ([`kernel::step_lanes`]): one pass over the rows
-/// for all of them, their output sums in the lanes (no sum across the lanes per unit).
+/// for all of them, their output sums in the lanes (no sum across the lanes per unit), and
+/// their dense feeders stepped in the same lanes ([`kernel::lane_feeders`]).
 #[derive(Clone, Debug)]
 struct Group {
     /// The member units, in lane order.
@@ -261,13 +262,15 @@ struct Group {
     /// by kind: voltage, noise and excess pattern, so that an input that is zero in every
     /// unit, as the voltage and the excess often are, is skipped for the group).
     slots: Vec<[Option<usize>; kernel::LANE_IN]>,
+    /// Per member, the dense unit feeding it. The group steps these feeders itself, in its
+    /// lanes ([`kernel::lane_feeders`]): a feeder of two members is stepped twice, with the
+    /// same arithmetic, so both copies hold its bits.
+    feeders: Vec<Option<usize>>,
     modes: usize,
-    /// Feeder states per member.
+    /// Feeder states (of every member's feeder).
     nf: usize,
     coef_at: usize,
     q_at: usize,
-    /// Where its feeders' states start in the feeder states in the lanes.
-    x_at: usize,
 }
 
 impl Group {
@@ -275,19 +278,27 @@ impl Group {
         Group {
             members: Vec::new(),
             slots: Vec::new(),
+            feeders: Vec::new(),
             modes: 0,
             nf: 0,
             coef_at: 0,
             q_at: 0,
-            x_at: 0,
         }
     }
 
-    /// Doubles of its coefficients ([`kernel::lane_vectors`]).
+    /// Doubles of its coefficients: the rows' ([`kernel::lane_vectors`]), then the
+    /// feeders' ([`kernel::lane_feeder_vectors`]).
     fn coef_len(&self, lanes: usize) -> usize {
+        self.rows_len(lanes) + kernel::lane_feeder_vectors(self.nf) * lanes
+    }
+    fn rows_len(&self, lanes: usize) -> usize {
         kernel::lane_vectors(self.modes, self.nf) * lanes
     }
+    /// Doubles of its state: the modes' rows (re, im), then the feeders' states.
     fn state_len(&self, lanes: usize) -> usize {
+        self.modes_len(lanes) + self.nf * lanes
+    }
+    fn modes_len(&self, lanes: usize) -> usize {
         2 * self.modes * lanes
     }
 
@@ -325,6 +336,17 @@ impl Group {
                     data[at * lanes + l] = f.c_feed.as_slice()[r * rows_f + i];
                 }
             }
+            // The feeder's columns of `[Phi Gamma]`, entry (i, j) at vector `j nf + i`.
+            let Kind::Dense(d) = &units[f.unit].kind else {
+                unreachable!("feeders are dense")
+            };
+            let (cols, rows) = (d.coefficients(dt), d.rows());
+            let at = self.rows_len(lanes);
+            for j in 0..=nf {
+                for i in 0..nf {
+                    data[at + (j * nf + i) * lanes + l] = cols[j * rows + i];
+                }
+            }
         }
     }
 }
@@ -341,7 +363,8 @@ fn input_slot(c: usize) -> usize {
 }
 
 /// Groups of up to `lanes` modal units with two outputs and at most one input of each kind,
-/// in unit order. A group's rows are its longest
+/// in unit order, each fed by nothing or by a dense unit with one input and no outputs (of
+/// one size in a group: the group steps them in its lanes). A group's rows are its longest
 /// member's modes: a shorter member's extra rows, and the lanes of a group not filled, have
 /// zero coefficients (their states stay zero and add zero). A last group less than half
 /// full is not formed (its padding would cost more than its units' own passes).
@@ -351,8 +374,17 @@ fn lane_groups(units: &[Unit], lanes: usize) -> Vec<Group> {
     for (i, u) in units.iter().enumerate() {
         let Kind::Modal(m) = &u.kind else { continue };
         let nf = m.feed.as_ref().map_or(0, |f| f.states.len());
+        let feeder = m.feed.as_ref().map(|f| f.unit);
+        let feeder_fits = feeder.is_none_or(|f| {
+            let fu = &units[f];
+            matches!(fu.kind, Kind::Dense(_))
+                && fu.inputs.len() == 1
+                && fu.outputs.is_empty()
+                && (open.nf == 0 || open.nf == nf)
+        });
         let mut slots = [None; kernel::LANE_IN];
-        let mut fits = u.inputs.len() <= kernel::LANE_IN && u.outputs.len() == kernel::LANE_OUT;
+        let mut fits =
+            feeder_fits && u.inputs.len() <= kernel::LANE_IN && u.outputs.len() == kernel::LANE_OUT;
         for (k, &c) in u.inputs.iter().enumerate() {
             let s = input_slot(c);
             fits &= slots[s].is_none();
@@ -363,6 +395,7 @@ fn lane_groups(units: &[Unit], lanes: usize) -> Vec<Group> {
         }
         open.members.push(i);
         open.slots.push(slots);
+        open.feeders.push(feeder);
         open.modes = open.modes.max(m.lam.len());
         open.nf = open.nf.max(nf);
         if open.members.len() == lanes {
@@ -396,21 +429,12 @@ enum TaskKind {
         shape: kernel::Shape,
         feed: Option<FeedAt>,
     },
-    /// A dense unit; `dests` (a range of `io`) are the lanes of the groups' feeder states
-    /// it feeds.
-    Dense {
-        n: usize,
-        rows: usize,
-        dests: (usize, usize),
-    },
+    /// A dense unit stepped on its own (it has outputs, or feeds a unit outside the groups).
+    Dense { n: usize, rows: usize },
     /// A group: its inputs are `LANE_IN` x lanes channels (slot-major, [`NO_CHANNEL`] where
-    /// a member has none), its outputs `LANE_OUT` x lanes ([`NO_OUTPUT`] in a lane without a
-    /// member), and its feeders' states are in the lanes at `x_at` of the feeder states.
-    Group {
-        modes: usize,
-        nf: usize,
-        x_at: usize,
-    },
+    /// a member has none), then with feeders (`nf > 0`) the lanes' feeder inputs; its
+    /// outputs `LANE_OUT` x lanes ([`NO_OUTPUT`] in a lane without a member).
+    Group { modes: usize, nf: usize },
 }
 
 /// A modal unit's feeder term: its coefficients in the stream and the feeder's state
@@ -450,13 +474,17 @@ fn unit_io(io: &mut Vec<usize>, u: &Unit) -> ((usize, usize), (usize, usize)) {
 fn schedule(units: &[Unit], groups: &[Group], lanes: usize) -> (Vec<Task>, Vec<usize>) {
     let mut io = Vec::new();
     let mut tasks = Vec::new();
-    let feeder_x = |m: &Modal, q_at: usize| {
+    // A unit outside the groups reads its feeder's own state, which comes first.
+    let feeder_x = |m: &Modal| {
         m.feed.as_ref().map(|f| {
             let Kind::Dense(d) = &units[f.unit].kind else {
                 unreachable!("feeders are dense")
             };
-            assert!(d.x_at + d.rows() <= q_at, "feeders come first");
-            d
+            let at = d
+                .x_at
+                .expect("a feeder outside the groups has its own state");
+            assert!(at + d.rows() <= m.q_at, "feeders come first");
+            (at, d.rows())
         })
     };
     // A lane without a member has no channels.
@@ -475,19 +503,19 @@ fn schedule(units: &[Unit], groups: &[Group], lanes: usize) -> (Vec<Task>, Vec<u
                     }
                     pad(&mut io, g, NO_CHANNEL);
                 }
-                let inputs = (at, kernel::LANE_IN * lanes);
+                if g.nf > 0 {
+                    for f in &g.feeders {
+                        io.push(f.map_or(NO_CHANNEL, |f| units[f].inputs[0]));
+                    }
+                    pad(&mut io, g, NO_CHANNEL);
+                }
+                let inputs = (at, io.len() - at);
                 let at = io.len();
                 for r in 0..kernel::LANE_OUT {
                     io.extend(g.members.iter().map(|&ui| units[ui].outputs[r]));
                     pad(&mut io, g, NO_OUTPUT);
                 }
                 let outputs = (at, kernel::LANE_OUT * lanes);
-                for &ui in &g.members {
-                    let Kind::Modal(m) = &units[ui].kind else {
-                        unreachable!("groups are modal")
-                    };
-                    feeder_x(m, g.q_at);
-                }
                 Task {
                     inputs,
                     outputs,
@@ -496,18 +524,17 @@ fn schedule(units: &[Unit], groups: &[Group], lanes: usize) -> (Vec<Task>, Vec<u
                     kind: TaskKind::Group {
                         modes: g.modes,
                         nf: g.nf,
-                        x_at: g.x_at,
                     },
                 }
             }
             (Kind::Modal(m), None) => {
                 let feed = m.feed.as_ref().map(|f| {
-                    let d = feeder_x(m, m.q_at).expect("fed");
+                    let (x_at, x_len) = feeder_x(m).expect("fed");
                     FeedAt {
                         c_at: f.c_at,
                         c_len: f.c_feed.len(),
-                        x_at: d.x_at,
-                        x_len: d.rows(),
+                        x_at,
+                        x_len,
                     }
                 });
                 let (inputs, outputs) = unit_io(&mut io, u);
@@ -522,28 +549,18 @@ fn schedule(units: &[Unit], groups: &[Group], lanes: usize) -> (Vec<Task>, Vec<u
                     },
                 }
             }
+            // Stepped only in the groups' lanes.
+            (Kind::Dense(d), _) if d.x_at.is_none() => continue,
             (Kind::Dense(d), _) => {
                 let (inputs, outputs) = unit_io(&mut io, u);
-                // The lanes it feeds: where its state goes in the groups' feeder states.
-                let dests = io.len();
-                for g in groups {
-                    for (l, &ui) in g.members.iter().enumerate() {
-                        if let Kind::Modal(m) = &units[ui].kind {
-                            if m.feed.as_ref().is_some_and(|f| f.unit == i) {
-                                io.push(g.x_at + l);
-                            }
-                        }
-                    }
-                }
                 Task {
                     inputs,
                     outputs,
                     coef_at: d.coef_at,
-                    q_at: d.x_at,
+                    q_at: d.x_at.expect("its own state"),
                     kind: TaskKind::Dense {
                         n: d.n(),
                         rows: d.rows(),
-                        dests: (dests, io.len() - dests),
                     },
                 }
             }
@@ -564,29 +581,21 @@ impl Row {
     }
 }
 
-/// Writes a dense unit's state `x` into the groups' feeder states `lane_x`, at each of its
-/// lanes `dests` (state `i` of lane `d` at `d + i lanes`: a group reads vector `i` as
-/// state `i` of every lane's feeder).
-#[inline(always)]
-fn scatter_feeder(x: &[f64], dests: &[usize], lanes: usize, lane_x: &mut [f64]) {
-    for &d in dests {
-        for (i, &v) in x.iter().enumerate() {
-            lane_x[d + i * lanes] = v;
-        }
-    }
-}
-
 #[derive(Clone, Debug)]
 struct Dense {
     a: DMatrix<f64>,
     b: DMatrix<f64>,
     c: DMatrix<f64>,
     lanes: usize,
-    /// Where its state (padded like a column: the padding stays zero, as do Phi's padding
-    /// rows) and its columns of `[Phi Gamma]` start in the propagator's packed buffers
-    /// (doubles), beside the modal units' (so the step's buffer swap covers it too).
-    x_at: usize,
+    /// Where its own state (padded like a column: the padding stays zero, as do Phi's
+    /// padding rows) and its columns of `[Phi Gamma]` start in the propagator's packed
+    /// buffers (doubles), beside the modal units' (so the step's buffer swap covers it too),
+    /// if it is stepped on its own: it has outputs, or feeds a unit outside the groups.
+    x_at: Option<usize>,
     coef_at: usize,
+    /// Where each copy of its state stepped in a group's lanes starts (state `i` at
+    /// `+ i lanes`), one per member it feeds.
+    copies: Vec<usize>,
 }
 
 impl Dense {
@@ -596,8 +605,9 @@ impl Dense {
             b,
             c,
             lanes: isa.lanes(),
-            x_at: 0,
+            x_at: None,
             coef_at: 0,
+            copies: Vec::new(),
         }
     }
 
@@ -615,16 +625,28 @@ impl Dense {
         self.rows() * (self.n() + self.b.ncols())
     }
 
-    /// Its state in the propagator's state buffer (without the padding).
-    fn x<'a>(&self, q: &'a [f64]) -> &'a [f64] {
-        &q[self.x_at..self.x_at + self.n()]
+    /// Its state in the propagator's state buffer (without the padding): its own, or its
+    /// first copy in a group's lanes (the copies are equal).
+    fn x<'a>(&self, q: &'a [f64]) -> impl Iterator<Item = f64> + 'a {
+        let (at, stride) = match self.x_at {
+            Some(at) => (at, 1),
+            None => (self.copies[0], self.lanes),
+        };
+        (0..self.n()).map(move |i| q[at + i * stride])
     }
 
     fn set_x(&self, q: &mut [f64], x: &[f64]) {
         let n = self.n();
-        let xp = &mut q[self.x_at..self.x_at + self.rows()];
-        xp.fill(0.0);
-        xp[..n].copy_from_slice(x);
+        if let Some(at) = self.x_at {
+            let xp = &mut q[at..at + self.rows()];
+            xp.fill(0.0);
+            xp[..n].copy_from_slice(x);
+        }
+        for &c in &self.copies {
+            for (i, &v) in x.iter().enumerate() {
+                q[c + i * self.lanes] = v;
+            }
+        }
     }
 
     /// Its columns of `[Phi Gamma]` for the step `dt`, each padded to whole vectors.
@@ -787,9 +809,6 @@ pub struct FastPropagator {
     io: Vec<usize>,
     /// A unit's inputs (scratch of the step).
     u_unit: [f64; N_PIN],
-    /// The groups' feeder states in the lanes, written by the feeders' steps (the lanes
-    /// without a fed member stay zero).
-    lane_x: Packed,
     /// Doubles of a step's coefficients.
     coef_len: usize,
     /// Per step length (the nominal one first, at most [`CACHE`]), the packed coefficients
@@ -1078,7 +1097,21 @@ impl FastPropagator {
         // where its first member is.
         let lanes = isa.lanes();
         let mut groups = lane_groups(&units, lanes);
-        let (mut coef_len, mut q_len, mut max_out, mut lane_x_len) = (0, 0, 0, 0);
+        // A dense unit is stepped on its own unless it only feeds group members (which step
+        // it in their lanes) and has no outputs.
+        let grouped = |k: usize| groups.iter().any(|g| g.members.contains(&k));
+        let own: Vec<bool> = (0..units.len())
+            .map(|i| {
+                let fed: Vec<usize> = (0..units.len())
+                    .filter(|&k| match &units[k].kind {
+                        Kind::Modal(m) => m.feed.as_ref().is_some_and(|f| f.unit == i),
+                        Kind::Dense(_) => false,
+                    })
+                    .collect();
+                !units[i].outputs.is_empty() || fed.is_empty() || !fed.iter().all(|&k| grouped(k))
+            })
+            .collect();
+        let (mut coef_len, mut q_len, mut max_out) = (0, 0, 0);
         for (i, u) in units.iter_mut().enumerate() {
             let member = groups
                 .iter_mut()
@@ -1089,10 +1122,8 @@ impl FastPropagator {
                     if lane == 0 {
                         g.coef_at = coef_len;
                         g.q_at = q_len;
-                        g.x_at = lane_x_len;
                         coef_len += g.coef_len(lanes);
                         q_len += g.state_len(lanes);
-                        lane_x_len += g.nf * lanes;
                     }
                     m.coef_at = g.coef_at;
                     m.q_at = g.q_at;
@@ -1108,14 +1139,24 @@ impl FastPropagator {
                         coef_len += f.c_feed.len();
                     }
                 }
-                Kind::Dense(d) => {
+                Kind::Dense(d) if own[i] => {
                     d.coef_at = coef_len;
-                    d.x_at = q_len;
+                    d.x_at = Some(q_len);
                     coef_len += d.coef_len();
                     q_len += d.rows();
                 }
+                Kind::Dense(_) => {}
             }
             max_out = max_out.max(u.outputs.len());
+        }
+        for g in &groups {
+            for (l, f) in g.feeders.iter().enumerate() {
+                if let Some(f) = *f {
+                    if let Kind::Dense(d) = &mut units[f].kind {
+                        d.copies.push(g.q_at + g.modes_len(lanes) + l);
+                    }
+                }
+            }
         }
         let (tasks, io) = schedule(&units, &groups, lanes);
         let rows = transform_rows(isa);
@@ -1127,14 +1168,11 @@ impl FastPropagator {
                 pat_cols.as_mut_slice()[b * rows + k] = e_tube[k][b];
             }
         }
-        let fed_from = units
+        // The dense tasks (feeders among them) come first.
+        let fed_from = tasks
             .iter()
-            .filter_map(|u| match &u.kind {
-                Kind::Modal(m) => m.feed.as_ref().map(|f| f.unit + 1),
-                Kind::Dense(_) => None,
-            })
-            .max()
-            .unwrap_or(0);
+            .rposition(|t| matches!(t.kind, TaskKind::Dense { .. }))
+            .map_or(0, |t| t + 1);
         let u_us_reads_v = feed[1].iter().any(|&(_, i, _)| (PIN_V..PIN_N).contains(&i));
         let dense_owners = (0..units.len())
             .filter(|&i| matches!(units[i].kind, Kind::Dense(_)) && !units[i].outputs.is_empty())
@@ -1145,7 +1183,6 @@ impl FastPropagator {
             tasks,
             io,
             u_unit: [0.0; N_PIN],
-            lane_x: Packed::zeros(lane_x_len),
             coef_len,
             steps: Vec::new(),
             last: 0,
@@ -1582,6 +1619,8 @@ impl FastPropagator {
                         data[f.c_at..f.c_at + c.len()].copy_from_slice(c);
                     }
                 }
+                // A feeder stepped only in the lanes is in its groups' coefficients.
+                Kind::Dense(d) if d.x_at.is_none() => {}
                 Kind::Dense(d) => {
                     let c = d.coefficients(dt);
                     data[d.coef_at..d.coef_at + c.len()].copy_from_slice(&c);
@@ -1614,7 +1653,6 @@ impl FastPropagator {
             io: &'a [usize],
             u_pat: &'a [f64; N_PIN + 1],
             u_unit: &'a mut [f64; N_PIN],
-            lane_x: &'a mut [f64],
             coef: &'a [f64],
             q0: &'a [f64],
             q: &'a mut [f64],
@@ -1671,7 +1709,7 @@ impl FastPropagator {
                                 nan = kernel::add_times_zero(o, q, nan);
                             }
                         }
-                        TaskKind::Dense { n, rows, dests } => {
+                        TaskKind::Dense { n, rows } => {
                             // `x <- Phi x + Gamma u`, column by column.
                             let cols = (n + ni) * rows;
                             let x = &mut q[..rows];
@@ -1683,10 +1721,8 @@ impl FastPropagator {
                                 x,
                             );
                             nan = kernel::add_times_zero(o, x, nan);
-                            let dests = &self.io[dests.0..dests.0 + dests.1];
-                            scatter_feeder(&x[..n], dests, O::LANES, self.lane_x);
                         }
-                        TaskKind::Group { modes, nf, x_at } => {
+                        TaskKind::Group { modes, nf } => {
                             let lanes = O::LANES;
                             let mut lane = Row::zero();
                             // The inputs per slot in the lanes; a slot is skipped if it is
@@ -1704,18 +1740,31 @@ impl FastPropagator {
                                     u[s] = O::vectors(&lane.0[..lanes])[0];
                                 }
                             }
-                            let x = O::vectors(&self.lane_x[x_at..x_at + nf * lanes]);
                             let n = kernel::lane_vectors(modes, nf) * lanes;
-                            let len = 2 * modes * lanes;
+                            let (len, lf) = (2 * modes * lanes, nf * lanes);
+                            let coef = &self.coef[task.coef_at..];
+                            let q0 = &self.q0[task.q_at..task.q_at + len + lf];
+                            let (q, x) = q[..len + lf].split_at_mut(len);
+                            // The feeders first (the rows' output sums read their new state).
+                            if nf > 0 {
+                                let chans = &self.io[at + kernel::LANE_IN * lanes..][..lanes];
+                                for (v, &c) in lane.0.iter_mut().zip(chans) {
+                                    *v = self.u_pat[c];
+                                }
+                                let uf = O::vectors(&lane.0[..lanes])[0];
+                                let cols = &coef[n..n + kernel::lane_feeder_vectors(nf) * lanes];
+                                let (cols, x0) = (O::vectors(cols), O::vectors(&q0[len..]));
+                                kernel::lane_feeders(o, cols, x0, uf, O::vectors_mut(x));
+                            }
                             let y = kernel::step_lanes(
                                 o,
                                 modes,
-                                &self.coef[task.coef_at..task.coef_at + n],
+                                &coef[..n],
                                 &u,
                                 mask,
-                                &self.q0[task.q_at..task.q_at + len],
-                                &mut q[..len],
-                                x,
+                                &q0[..len],
+                                q,
+                                O::vectors(x),
                             );
                             let (at, no) = task.outputs;
                             let outs = &self.io[at..at + no];
@@ -1737,7 +1786,6 @@ impl FastPropagator {
             io: &self.io,
             u_pat: &self.u_pat,
             u_unit: &mut self.u_unit,
-            lane_x: self.lane_x.as_mut_slice(),
             coef: self.steps[k].1.as_slice(),
             q0: self.q_prev.as_slice(),
             q: self.q.as_mut_slice(),
@@ -1789,7 +1837,6 @@ impl FastPropagator {
             io: &'a [usize],
             coef: &'a [f64],
             q: &'a [f64],
-            lane_x: &'a mut [f64],
             y_pat: &'a mut [f64; N_POUT],
             y_unit: &'a mut [f64],
         }
@@ -1797,8 +1844,6 @@ impl FastPropagator {
             type Output = ();
             #[inline(always)]
             fn run<O: Ops>(self, o: O) {
-                // The feeders come first: their states are in the lanes before a group reads
-                // them.
                 for task in self.tasks {
                     let (head, q) = self.q.split_at(task.q_at);
                     let (at, no) = task.outputs;
@@ -1812,15 +1857,16 @@ impl FastPropagator {
                                 self.y_pat[c] = v;
                             }
                         }
-                        TaskKind::Group { modes, nf, x_at } => {
+                        TaskKind::Group { modes, nf } => {
                             let lanes = O::LANES;
-                            let x = O::vectors(&self.lane_x[x_at..x_at + nf * lanes]);
+                            let len = 2 * modes * lanes;
+                            let x = O::vectors(&q[len..len + nf * lanes]);
                             let n = kernel::lane_vectors(modes, nf) * lanes;
                             let y = kernel::outputs_lanes(
                                 o,
                                 modes,
                                 &self.coef[task.coef_at..task.coef_at + n],
-                                &q[..2 * modes * lanes],
+                                &q[..len],
                                 x,
                             );
                             let outs = &self.io[at..at + no];
@@ -1832,10 +1878,7 @@ impl FastPropagator {
                                 }
                             }
                         }
-                        TaskKind::Dense { n, dests, .. } => {
-                            let dests = &self.io[dests.0..dests.0 + dests.1];
-                            scatter_feeder(&q[..n], dests, O::LANES, self.lane_x);
-                        }
+                        TaskKind::Dense { .. } => {}
                     }
                 }
             }
@@ -1846,7 +1889,6 @@ impl FastPropagator {
             io: &self.io,
             coef: self.steps[0].1.as_slice(),
             q: self.q.as_slice(),
-            lane_x: self.lane_x.as_mut_slice(),
             y_pat: &mut self.y_pat,
             y_unit: &mut self.y_unit,
         });
@@ -1928,7 +1970,7 @@ impl FastPropagator {
         for u in &self.units {
             let x = match &u.kind {
                 Kind::Modal(m) => m.physical(self.q.as_slice(), &feeder_state(m, &xt)),
-                Kind::Dense(d) => DVector::from_column_slice(d.x(self.q.as_slice())),
+                Kind::Dense(d) => DVector::from_iterator(d.n(), d.x(self.q.as_slice())),
             };
             for (i, &s) in u.states.iter().enumerate() {
                 if !done[s] {
@@ -2050,8 +2092,7 @@ impl FastPropagator {
     /// [`flops_per_step`](Self::flops_per_step) counts its operations: the step's coefficient
     /// stream (a group skips the block of an input slot that is zero in every lane, so in
     /// the linear regime it reads only its noise slot's; the other units read all of theirs),
-    /// the state buffer, the groups' feeder states, the dense units' output rows and the
-    /// pattern transforms.
+    /// the state buffer, the dense units' output rows and the pattern transforms.
     pub fn bytes_per_step(&self, with_excess: bool, with_voltage: bool) -> usize {
         let lanes = self.simd.isa().lanes();
         let active = [with_voltage, true, with_excess];
@@ -2076,7 +2117,7 @@ impl FastPropagator {
             })
             .sum();
         let transforms = self.tube_cols.len() + self.pat_cols.len();
-        8 * (self.coef_len - skipped + self.q.len() + self.lane_x.len() + dense_c + transforms)
+        8 * (self.coef_len - skipped + self.q.len() + dense_c + transforms)
     }
 
     /// Operation count of one step with `active` inputs per unit among those it has: the

@@ -25,8 +25,10 @@
 //! A group of blocks of one shape (the rig's tube units) is stepped in the lanes instead
 //! ([`step_lanes`]): lane `l` is block `l`, one chunk per mode, so each lane's output sums
 //! run over its modes in order and need no sum across the lanes; the input coefficients lie
-//! in one block per input, so an input that is zero in every lane is not read at all; the
-//! feeders' states arrive in the lanes (vector `i` is state `i` of each lane's feeder).
+//! in one block per input, so an input that is zero in every lane is not read at all. The
+//! group steps its members' feeders in its lanes too ([`lane_feeders`]: vector `i` is state
+//! `i` of each lane's feeder, with the expressions of [`combine_with`] for that feeder
+//! alone), so the dense speaker units need no pass of their own and no copy into the lanes.
 //! [`outputs_lanes`] evaluates the same expressions.
 //!
 //! [`combine_with`] is the other inner loop: a linear combination of packed columns (the
@@ -599,6 +601,78 @@ pub(crate) fn lane_feed_slot(modes: usize, nf: usize, r: usize, i: usize) -> usi
     modes * (LANE_BASE + 2 * LANE_IN) + r * nf + i
 }
 
+/// Coefficient vectors of a group's feeders in the lanes ([`lane_feeders`]): the columns of
+/// `[Phi Gamma]` of `nf` states and one input, one vector per entry (lane `l` the entry of
+/// member `l`'s feeder), column after column.
+pub(crate) fn lane_feeder_vectors(nf: usize) -> usize {
+    nf * (nf + 1)
+}
+
+/// Steps the feeders of a group in its lanes (lane `l` the dense unit feeding member `l`,
+/// state `i` of every lane's feeder one vector): `x = Phi x0 + Gamma u` from the columns
+/// `cols` ([`lane_feeder_vectors`]), each element the sum over the even columns plus the sum
+/// over the odd ones, each in column order: the expressions of [`combine_with`] for that
+/// unit alone, so a feeder stepped in the lanes has the bits it has stepped on its own.
+#[inline(always)]
+pub(crate) fn lane_feeders<O: Ops>(o: O, cols: &[O::V], x0: &[O::V], u: O::V, x: &mut [O::V]) {
+    // A loop per size (the rig's feeders have 7 states): the columns as arrays, the state in
+    // registers, no bounds checks in the loop.
+    match x.len() {
+        1 => feeders_fixed::<O, 1>(o, cols, x0, u, x),
+        2 => feeders_fixed::<O, 2>(o, cols, x0, u, x),
+        3 => feeders_fixed::<O, 3>(o, cols, x0, u, x),
+        4 => feeders_fixed::<O, 4>(o, cols, x0, u, x),
+        5 => feeders_fixed::<O, 5>(o, cols, x0, u, x),
+        6 => feeders_fixed::<O, 6>(o, cols, x0, u, x),
+        7 => feeders_fixed::<O, 7>(o, cols, x0, u, x),
+        8 => feeders_fixed::<O, 8>(o, cols, x0, u, x),
+        nf => {
+            let (x0, cols) = (&x0[..nf], &cols[..lane_feeder_vectors(nf)]);
+            for (i, x) in x.iter_mut().enumerate() {
+                let (mut even, mut odd) = (o.splat(0.0), o.splat(0.0));
+                for (j, &w) in x0.iter().chain([&u]).enumerate() {
+                    if j % 2 == 0 {
+                        even = o.mul_add(cols[j * nf + i], w, even);
+                    } else {
+                        odd = o.mul_add(cols[j * nf + i], w, odd);
+                    }
+                }
+                *x = o.add(even, odd);
+            }
+        }
+    }
+}
+
+/// [`lane_feeders`] for `NF` states.
+#[inline(always)]
+fn feeders_fixed<O: Ops, const NF: usize>(
+    o: O,
+    cols: &[O::V],
+    x0: &[O::V],
+    u: O::V,
+    x: &mut [O::V],
+) {
+    let cols = &cols.as_chunks::<NF>().0[..NF + 1];
+    let x0: &[O::V; NF] = x0[..NF].try_into().expect("NF states");
+    let x: &mut [O::V; NF] = x.try_into().expect("NF states");
+    // The columns in pairs (even, odd), then the input's column: even after an even number
+    // of states, else odd beside the last state's.
+    for i in 0..NF {
+        let (mut even, mut odd) = (o.splat(0.0), o.splat(0.0));
+        for j in 0..NF / 2 {
+            even = o.mul_add(cols[2 * j][i], x0[2 * j], even);
+            odd = o.mul_add(cols[2 * j + 1][i], x0[2 * j + 1], odd);
+        }
+        if NF % 2 == 1 {
+            even = o.mul_add(cols[NF - 1][i], x0[NF - 1], even);
+            odd = o.mul_add(cols[NF][i], u, odd);
+        } else {
+            even = o.mul_add(cols[NF][i], u, even);
+        }
+        x[i] = o.add(even, odd);
+    }
+}
+
 /// Steps a group of units held in the lanes (lane `l` is unit `l`, one chunk per mode, so
 /// each lane's output sums run over its modes in order and need no sum across the lanes):
 /// the expressions of [`step_fixed`] with per-lane inputs `u` (those in `mask` active in
@@ -1054,6 +1128,62 @@ mod lane_tests {
             );
             let rows = |y: [O::V; LANE_OUT]| y.iter().map(|v| O::lanes(v).to_vec()).collect();
             (q.as_slice().to_vec(), rows(y), rows(y2))
+        }
+    }
+
+    /// Each lane of [`lane_feeders`] gives the bits that [`combine_with`] gives for that
+    /// lane's feeder alone (its own packed columns of `[Phi Gamma]`, its state and input), on
+    /// every level this CPU runs.
+    #[test]
+    fn lane_feeders_step_each_lane_as_its_own_dense_unit() {
+        struct Feeders<'a>(&'a [f64], &'a [f64], &'a [f64], usize);
+        impl Kernel for Feeders<'_> {
+            type Output = Vec<f64>;
+            fn run<O: Ops>(self, o: O) -> Vec<f64> {
+                let Feeders(cols, x0, u, nf) = self;
+                let mut x = Packed::zeros(nf * O::LANES);
+                let (cols, x0, u) = (packed(cols), packed(x0), packed(u));
+                let u = O::vectors(&u.as_slice()[..O::LANES])[0];
+                let (cols, x0) = (O::vectors(cols.as_slice()), O::vectors(x0.as_slice()));
+                lane_feeders(o, cols, x0, u, O::vectors_mut(x.as_mut_slice()));
+                x.as_slice().to_vec()
+            }
+        }
+        struct Alone<'a>(&'a [f64], &'a [f64], f64);
+        impl Kernel for Alone<'_> {
+            type Output = Vec<f64>;
+            fn run<O: Ops>(self, o: O) -> Vec<f64> {
+                let rows = self.0.len() / (self.1.len() + 1);
+                let mut out = Packed::zeros(rows);
+                let cols = packed(self.0);
+                combine_with(o, cols.as_slice(), self.1, &[self.2], out.as_mut_slice());
+                out.as_slice()[..self.1.len()].to_vec()
+            }
+        }
+        for isa in Isa::available() {
+            let (l, simd) = (isa.lanes(), isa.token().expect("available"));
+            for nf in [1, 2, 7, 8, 9] {
+                let cols = numbers(lane_feeder_vectors(nf) * l, 5 + nf as u64);
+                let x0 = numbers(nf * l, 7);
+                let mut u = numbers(l, 9);
+                u[0] = 0.0;
+                let x = simd.run(Feeders(&cols, &x0, &u, nf));
+                let rows = nf.div_ceil(l) * l;
+                for lane in 0..l {
+                    // The lane's unit packed on its own: column j of `[Phi Gamma]`, padded.
+                    let mut own = vec![0.0; rows * (nf + 1)];
+                    for j in 0..=nf {
+                        for i in 0..nf {
+                            own[j * rows + i] = cols[(j * nf + i) * l + lane];
+                        }
+                    }
+                    let x0_lane: Vec<f64> = (0..nf).map(|i| x0[i * l + lane]).collect();
+                    let alone = simd.run(Alone(&own, &x0_lane, u[lane]));
+                    for (i, v) in alone.iter().enumerate() {
+                        assert_eq!(x[i * l + lane].to_bits(), v.to_bits(), "{isa:?} nf {nf}");
+                    }
+                }
+            }
         }
     }
 

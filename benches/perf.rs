@@ -284,6 +284,20 @@ fn main() {
         format!("{limit_us:.2} us"),
         format!("doStep at {:.1}x the limit", us_step / limit_us),
     );
+    // The limit with the writes too: the step's traffic (its reads, and the new state
+    // written into the other buffer) timed without its arithmetic.
+    let written = lib.state_bytes_per_step().unwrap_or(0);
+    let traffic_us = throughput::traffic_seconds(isa, bytes, written, 3).unwrap() * 1e6;
+    let limit_rw = (flops as f64 / (peak * 1e3)).max(traffic_us);
+    row(
+        "  limit with the writes = max(flops / peak, its traffic timed)",
+        format!("{limit_rw:.2} us"),
+        format!(
+            "writes {:.1} kB; doStep at {:.1}x",
+            written as f64 / 1e3,
+            us_step / limit_rw
+        ),
+    );
     row(
         "  kernels' instruction set (RIJKE_SIMD=sse2|avx2|avx512)",
         isa.name().into(),

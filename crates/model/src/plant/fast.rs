@@ -2120,6 +2120,12 @@ impl FastPropagator {
         8 * (self.coef_len - skipped + self.q.len() + dense_c + transforms)
     }
 
+    /// Bytes one internal step writes: the new state (the packed state buffer, the other
+    /// of the two; its reads are in [`bytes_per_step`](Self::bytes_per_step)).
+    pub fn state_bytes(&self) -> usize {
+        8 * self.q.len()
+    }
+
     /// Operation count of one step with `active` inputs per unit among those it has: the
     /// minimum floating-point operations of this formulation.
     pub fn flops_per_step(&self, with_excess: bool, with_voltage: bool) -> usize {

@@ -187,6 +187,15 @@ impl Plant {
         }
     }
 
+    /// Bytes written per internal step by the fast formulation: its new state (`None` for
+    /// the reference).
+    pub fn state_bytes_per_step(&self) -> Option<usize> {
+        match &self.engine {
+            Engine::Fast(f) => Some(f.state_bytes()),
+            Engine::Reference(_) => None,
+        }
+    }
+
     /// The state in the network's own coordinates (`network::build` state order).
     pub fn physical_state(&self) -> DVector<f64> {
         match &self.engine {

@@ -427,6 +427,69 @@ pub mod throughput {
             .fold(0.0, f64::max);
         Some(best)
     }
+
+    /// A step's memory traffic without its arithmetic: one pass reading `coef` (4
+    /// accumulators) and a state buffer, writing the other (the buffers swapped each pass,
+    /// as the step swaps its states). Returns seconds per pass.
+    struct Traffic<'a> {
+        coef: &'a Packed,
+        states: [&'a mut Packed; 2],
+        reps: usize,
+    }
+
+    impl Kernel for Traffic<'_> {
+        type Output = f64;
+        #[inline(always)]
+        fn run<O: Ops>(self, o: O) -> f64 {
+            let [a, b] = self.states;
+            let mut acc = [o.splat(0.0); 4];
+            let one = o.splat(1.0);
+            let t = Instant::now();
+            for r in 0..self.reps {
+                let v = O::vectors(std::hint::black_box(self.coef).as_slice());
+                for c in v.chunks_exact(4) {
+                    for (a, x) in acc.iter_mut().zip(c) {
+                        *a = o.add(*a, *x);
+                    }
+                }
+                let (src, dst) = if r % 2 == 0 {
+                    (&*a, &mut *b)
+                } else {
+                    (&*b, &mut *a)
+                };
+                let dst = O::vectors_mut(std::hint::black_box(dst).as_mut_slice());
+                for (d, s) in dst.iter_mut().zip(O::vectors(src.as_slice())) {
+                    *d = o.add(*s, one);
+                }
+            }
+            let s: f64 = acc.iter().map(|x| o.sum(*x)).sum();
+            std::hint::black_box((s, &a, &b));
+            t.elapsed().as_secs_f64() / self.reps as f64
+        }
+    }
+
+    /// The least time of a level for a step's traffic: reading `read` bytes, of which
+    /// `state` are the state, and writing `state` bytes into the other state buffer (the
+    /// buffers swapped each pass), over `tries` repetitions; seconds. `None` if the CPU
+    /// lacks the level.
+    pub fn traffic_seconds(isa: Isa, read: usize, state: usize, tries: usize) -> Option<f64> {
+        let t = isa.token()?;
+        let per = 8 * isa.lanes();
+        let vectors = |bytes: usize| bytes.div_ceil(per).max(4) * isa.lanes();
+        let coef = Packed::zeros(vectors(read.saturating_sub(state)));
+        let (mut a, mut b) = (Packed::zeros(vectors(state)), Packed::zeros(vectors(state)));
+        let reps = (2_000_000_000 / (read + state).max(1)).max(2);
+        let best = (0..tries)
+            .map(|_| {
+                t.run(Traffic {
+                    coef: &coef,
+                    states: [&mut a, &mut b],
+                    reps,
+                })
+            })
+            .fold(f64::INFINITY, f64::min);
+        Some(best)
+    }
 }
 
 #[cfg(test)]

@@ -735,7 +735,7 @@ fn main() {
     // Its own limit, as the symmetric plant's above (the bandwidth over its working set):
     // what any kernel of this formulation needs, against the symmetric FMU doStep.
     let gbw = throughput::read_gbps(isa, gb, 3).unwrap();
-    let glimit = (gf as f64 / (peak * 1e3)).max(gb as f64 / (gbw * 1e3));
+    let glimit = limit(gf, gb, peak, gbw);
     row(
         "  its limit = max(flops / peak, bytes / bandwidth, same size)",
         format!("{glimit:.2} us"),

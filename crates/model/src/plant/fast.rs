@@ -302,8 +302,16 @@ impl Group {
         2 * self.modes * lanes
     }
 
-    /// Writes its coefficients for the step `dt` into the step's stream `data`.
-    fn pack(&self, units: &[Unit], dt: f64, lanes: usize, data: &mut [f64]) {
+    /// Writes its coefficients for the step `dt` into the step's stream `data` (`dense`:
+    /// each dense unit's columns of `[Phi Gamma]` for `dt`, [`Dense::coefficients`]).
+    fn pack(
+        &self,
+        units: &[Unit],
+        dense: &[Option<Vec<f64>>],
+        dt: f64,
+        lanes: usize,
+        data: &mut [f64],
+    ) {
         let (modes, nf) = (self.modes, self.nf);
         let data = &mut data[self.coef_at..self.coef_at + self.coef_len(lanes)];
         for (l, (&ui, slots)) in self.members.iter().zip(&self.slots).enumerate() {
@@ -337,11 +345,10 @@ impl Group {
                 }
             }
             // The feeder's columns of `[Phi Gamma]`, entry (i, j) at vector `j nf + i`.
-            let Kind::Dense(d) = &units[f.unit].kind else {
+            let (Kind::Dense(d), Some(cols)) = (&units[f.unit].kind, &dense[f.unit]) else {
                 unreachable!("feeders are dense")
             };
-            let (cols, rows) = (d.coefficients(dt), d.rows());
-            let at = self.rows_len(lanes);
+            let (rows, at) = (d.rows(), self.rows_len(lanes));
             for j in 0..=nf {
                 for i in 0..nf {
                     data[at + (j * nf + i) * lanes + l] = cols[j * rows + i];
@@ -1100,15 +1107,11 @@ impl FastPropagator {
         // A dense unit is stepped on its own unless it only feeds group members (which step
         // it in their lanes) and has no outputs.
         let grouped = |k: usize| groups.iter().any(|g| g.members.contains(&k));
+        let feeds = |i: usize, k: usize| matches!(&units[k].kind, Kind::Modal(m) if m.feed.as_ref().is_some_and(|f| f.unit == i));
         let own: Vec<bool> = (0..units.len())
             .map(|i| {
-                let fed: Vec<usize> = (0..units.len())
-                    .filter(|&k| match &units[k].kind {
-                        Kind::Modal(m) => m.feed.as_ref().is_some_and(|f| f.unit == i),
-                        Kind::Dense(_) => false,
-                    })
-                    .collect();
-                !units[i].outputs.is_empty() || fed.is_empty() || !fed.iter().all(|&k| grouped(k))
+                let mut fed = (0..units.len()).filter(|&k| feeds(i, k)).peekable();
+                !units[i].outputs.is_empty() || fed.peek().is_none() || !fed.all(grouped)
             })
             .collect();
         let (mut coef_len, mut q_len, mut max_out) = (0, 0, 0);
@@ -1605,10 +1608,20 @@ impl FastPropagator {
         let mut coef = Packed::zeros(self.coef_len);
         let data = coef.as_mut_slice();
         let lanes = self.simd.isa().lanes();
+        // Each dense unit's columns once, whether it is stepped on its own or in the lanes
+        // of the members it feeds (or both).
+        let dense: Vec<Option<Vec<f64>>> = self
+            .units
+            .iter()
+            .map(|u| match &u.kind {
+                Kind::Dense(d) => Some(d.coefficients(dt)),
+                Kind::Modal(_) => None,
+            })
+            .collect();
         for g in &self.groups {
-            g.pack(&self.units, dt, lanes, data);
+            g.pack(&self.units, &dense, dt, lanes, data);
         }
-        for u in &self.units {
+        for (u, cols) in self.units.iter().zip(&dense) {
             match &u.kind {
                 Kind::Modal(m) if m.lane.is_some() => {}
                 Kind::Modal(m) => {
@@ -1622,8 +1635,8 @@ impl FastPropagator {
                 // A feeder stepped only in the lanes is in its groups' coefficients.
                 Kind::Dense(d) if d.x_at.is_none() => {}
                 Kind::Dense(d) => {
-                    let c = d.coefficients(dt);
-                    data[d.coef_at..d.coef_at + c.len()].copy_from_slice(&c);
+                    let c = cols.as_ref().expect("a dense unit's columns");
+                    data[d.coef_at..d.coef_at + c.len()].copy_from_slice(c);
                 }
             }
         }

@@ -389,6 +389,19 @@ pub mod throughput {
         Some(best)
     }
 
+    /// Sums the vectors of `data` into `C` accumulators (a read of `data` that the compiler
+    /// cannot drop); returns the vectors read.
+    #[inline(always)]
+    fn accumulate<O: Ops, const C: usize>(o: O, data: &Packed, acc: &mut [O::V; C]) -> usize {
+        let v = O::vectors(std::hint::black_box(data).as_slice());
+        for c in v.chunks_exact(C) {
+            for (a, x) in acc.iter_mut().zip(c) {
+                *a = o.add(*a, *x);
+            }
+        }
+        v.len() / C * C
+    }
+
     /// Read bandwidth over a working set with `C` accumulators, GB/s.
     struct Read<'a, const C: usize>(&'a Packed, usize);
 
@@ -401,13 +414,7 @@ pub mod throughput {
             let t = Instant::now();
             let mut vectors = 0;
             for _ in 0..reps {
-                let v = O::vectors(std::hint::black_box(data).as_slice());
-                for c in v.chunks_exact(C) {
-                    for (a, x) in acc.iter_mut().zip(c) {
-                        *a = o.add(*a, *x);
-                    }
-                }
-                vectors += v.len() / C * C;
+                vectors += accumulate(o, data, &mut acc);
             }
             let s: f64 = acc.iter().map(|x| o.sum(*x)).sum();
             std::hint::black_box(s);
@@ -446,12 +453,7 @@ pub mod throughput {
             let one = o.splat(1.0);
             let t = Instant::now();
             for r in 0..self.reps {
-                let v = O::vectors(std::hint::black_box(self.coef).as_slice());
-                for c in v.chunks_exact(4) {
-                    for (a, x) in acc.iter_mut().zip(c) {
-                        *a = o.add(*a, *x);
-                    }
-                }
+                accumulate(o, self.coef, &mut acc);
                 let (src, dst) = if r % 2 == 0 {
                     (&*a, &mut *b)
                 } else {

@@ -772,8 +772,9 @@ impl Simulation {
         progress: Option<&mut dyn FnMut(Progress)>,
     ) -> Result<()> {
         // The rows go to a writer thread in blocks: formatting every output of every step
-        // costs about as much as simulating it (30 numbers per 1/8192 s), and on a second
-        // core it overlaps with the simulation. The bytes are those of CsvWriter on one thread.
+        // (30 numbers per 1/8192 s) costs about half as much as simulating it, and on a
+        // second core it overlaps with the simulation. The bytes are those of CsvWriter on
+        // one thread.
         let labels = self.record_labels.clone();
         let width = 1 + labels.len();
         let block_len = (BLOCK_VALUES / width).max(1) * width;

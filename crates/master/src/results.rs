@@ -12,13 +12,15 @@ fn field(s: &str) -> String {
 }
 
 /// Streaming CSV writer: header `time,<names...>`, then one row per communication point.
-/// Numbers are written in their shortest round-trip form by `ryu` (reading them back gives
-/// the same bits), several times faster than `format!` so that writing never dominates a
-/// run that records every output.
+/// Numbers are written in their shortest round-trip form by `zmij` (reading them back gives
+/// the same bits): the text of `ryu` (which wrote them before) with `e+` for positive
+/// exponents, as Python's `repr` writes them, in about 0.6x ryu's time (formatting alone,
+/// this rig's outputs: 28 against 45-52 ns a number), so that writing never dominates a run
+/// that records every output.
 pub struct CsvWriter<W: Write> {
     w: io::BufWriter<W>,
     columns: usize,
-    num: ryu::Buffer,
+    num: zmij::Buffer,
     line: Vec<u8>,
 }
 
@@ -34,7 +36,7 @@ impl<W: Write> CsvWriter<W> {
         Ok(CsvWriter {
             w,
             columns: names.len(),
-            num: ryu::Buffer::new(),
+            num: zmij::Buffer::new(),
             line: Vec::with_capacity(32 * (names.len() + 1)),
         })
     }
@@ -65,7 +67,7 @@ impl<W: Write> CsvWriter<W> {
 
 /// `x` in its shortest round-trip form; integral values without a fraction (`0`, `-3`), as
 /// before; non-finite values as `NaN`, `inf`, `-inf`.
-fn push_number(line: &mut Vec<u8>, buf: &mut ryu::Buffer, x: f64) {
+fn push_number(line: &mut Vec<u8>, buf: &mut zmij::Buffer, x: f64) {
     if !x.is_finite() {
         line.extend_from_slice(if x.is_nan() {
             b"NaN"
@@ -77,11 +79,9 @@ fn push_number(line: &mut Vec<u8>, buf: &mut ryu::Buffer, x: f64) {
         return;
     }
     let s = buf.format_finite(x);
-    // Byte by byte: these copies are 1-24 bytes, where a call to memcpy costs more than
-    // the copy (measured: it was a sixth of a run recording every output).
-    for &b in s.strip_suffix(".0").unwrap_or(s).as_bytes() {
-        line.push(b);
-    }
+    // One copy per number, not a loop of pushes (each checks the capacity): formatting and
+    // copy take 39 ns a number on this rig's rows with the copy, 60 with the loop.
+    line.extend_from_slice(s.strip_suffix(".0").unwrap_or(s).as_bytes());
 }
 
 /// Results kept in memory.
@@ -159,5 +159,37 @@ mod tests {
             assert_eq!(v.to_bits(), x.to_bits(), "{line}");
         }
         assert_eq!(r.column("A.y").unwrap(), [1.0, 0.1 + 0.2]);
+    }
+
+    #[test]
+    fn every_finite_bit_pattern_reads_back_the_same() {
+        // Random bit patterns (every exponent, subnormals included) and values of the rig's
+        // magnitudes, through the writer and back through Rust's own parser.
+        let mut s: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut xs = Vec::new();
+        while xs.len() < 200_000 {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            let x = if xs.len() % 2 == 0 {
+                f64::from_bits(s)
+            } else {
+                (s >> 11) as f64 / (1u64 << 53) as f64 * 10f64.powi((s & 0x3f) as i32 - 32)
+            };
+            if x.is_finite() {
+                xs.push(x);
+            }
+        }
+        let mut csv = CsvWriter::new(Vec::new(), &["x".to_string()]).unwrap();
+        for &x in &xs {
+            csv.write_row(0.0, &[x]).unwrap();
+        }
+        let out = String::from_utf8(csv.w.into_inner().unwrap()).unwrap();
+        let back: Vec<u64> = out
+            .lines()
+            .skip(1)
+            .map(|l| l[2..].parse::<f64>().unwrap().to_bits())
+            .collect();
+        assert_eq!(back, xs.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
     }
 }

@@ -69,6 +69,35 @@ impl Series {
     }
 }
 
+/// A text at data coordinates, in a colour of [`PALETTE`], its lower left or lower right
+/// corner at `at`.
+pub struct Note {
+    pub at: (f64, f64),
+    pub text: String,
+    pub color: usize,
+    /// Whether the text ends at `at` (it starts there otherwise).
+    pub ends_at: bool,
+}
+
+impl Note {
+    /// A text that starts at `at`.
+    pub fn new(at: (f64, f64), text: impl Into<String>, color: usize) -> Self {
+        Note {
+            at,
+            text: text.into(),
+            color,
+            ends_at: false,
+        }
+    }
+    /// A text that ends at `at` (to the left of a point it names).
+    pub fn ending_at(at: (f64, f64), text: impl Into<String>, color: usize) -> Self {
+        Note {
+            ends_at: true,
+            ..Note::new(at, text, color)
+        }
+    }
+}
+
 /// Where the legend goes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Legend {
@@ -89,8 +118,8 @@ pub struct Panel {
     pub markers: Vec<(f64, String)>,
     pub y_range: Option<(f64, f64)>,
     pub x_range: Option<(f64, f64)>,
-    /// Texts at data coordinates, in a colour of [`PALETTE`].
-    pub notes: Vec<((f64, f64), String, usize)>,
+    /// Texts at data coordinates.
+    pub notes: Vec<Note>,
     pub legend: Legend,
 }
 
@@ -263,13 +292,14 @@ fn draw_panel(
             )))
             .map_err(err)?;
     }
-    for ((x, y), text, c) in &panel.notes {
+    for n in &panel.notes {
+        let h = if n.ends_at { HPos::Right } else { HPos::Left };
         let style = ("sans-serif", 13)
             .into_font()
-            .color(&PALETTE[c % PALETTE.len()])
-            .pos(Pos::new(HPos::Left, VPos::Bottom));
+            .color(&PALETTE[n.color % PALETTE.len()])
+            .pos(Pos::new(h, VPos::Bottom));
         chart
-            .draw_series(std::iter::once(Text::new(text.clone(), (*x, *y), style)))
+            .draw_series(std::iter::once(Text::new(n.text.clone(), n.at, style)))
             .map_err(err)?;
     }
     if panel.series.iter().any(|s| !s.label.is_empty()) {

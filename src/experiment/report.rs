@@ -16,7 +16,7 @@ use super::analysis::{
     amplitude, band_peak, decay_fit, modal_envelope, peak, welch_psd, DecayFit, Trace,
 };
 use super::scenario::{Scenario, STEP};
-use crate::plot::{write_png, Legend, Panel, Series};
+use crate::plot::{write_png, Legend, Note, Panel, Series};
 use rijke_model::plant::Plant;
 use serde::Serialize;
 use std::io::Write;
@@ -432,7 +432,7 @@ pub fn write_time_figure(
                     .colored(3)
                     .bold(),
             );
-            env.notes.push((
+            env.notes.push(Note::new(
                 (a + 0.01 * (t_end - tr.t[0]), a0 + 3.0),
                 format!("{rate:.1} 1/s"),
                 MODE_COLORS[i],
@@ -440,7 +440,7 @@ pub fn write_time_figure(
         } else if d.not_measurable.is_some() {
             let a0 = 20.0 * d.amplitude_at_switch_on_pa.max(1e-6).log10();
             let margin = 20.0 * (d.amplitude_at_switch_on_pa / d.noise_floor_pa).log10();
-            env.notes.push((
+            env.notes.push(Note::new(
                 (d.t_on_s - 0.2 * (t_end - tr.t[0]), a0 + 6.0),
                 format!("no rate: {margin:.0} dB above its floor"),
                 MODE_COLORS[i],
@@ -495,7 +495,17 @@ pub fn write_spectrum_figure(
         format!("all controllers on (last {LAST_WINDOW} s, {c} to {d} s)"),
         curve(tr.window(c, d + 1.0)),
     ));
-    panel.notes.push((
+    // Each peak marked by a dot, its text beside it: the controlled one to its left, where
+    // both spectra lie far below it (to its right, the uncontrolled curve's side peaks can
+    // reach its height, and a text there read as naming one of them).
+    let peaks = [
+        (sp.uncontrolled_peak_hz, sp.uncontrolled_peak_db),
+        (sp.controlled_peak_hz, sp.controlled_peak_db),
+    ];
+    for (i, &p) in peaks.iter().enumerate() {
+        panel.series.push(Series::scatter("", vec![p]).colored(i));
+    }
+    panel.notes.push(Note::new(
         (sp.uncontrolled_peak_hz + 8.0, sp.uncontrolled_peak_db - 3.0),
         format!(
             "{:.1} Hz: {:.0} dB",
@@ -503,8 +513,8 @@ pub fn write_spectrum_figure(
         ),
         0,
     ));
-    panel.notes.push((
-        (sp.controlled_peak_hz + 70.0, sp.controlled_peak_db + 4.0),
+    panel.notes.push(Note::ending_at(
+        (sp.controlled_peak_hz - 8.0, sp.controlled_peak_db - 1.0),
         format!(
             "peak {:.1} Hz: {:.0} dB (reduction {:.0} dB)",
             sp.controlled_peak_hz, sp.controlled_peak_db, sp.reduction_db

@@ -23,7 +23,7 @@
 
 use super::exact::{speaker_patterns, tube_pattern_columns, Transformed};
 use super::kernel;
-use super::simd::{Isa, Kernel, Ops, Packed, Token};
+use super::simd::{Half, Isa, Kernel, Ops, Packed, Token};
 use crate::lti::c2d::c2d_zoh;
 use crate::lti::eig::{condition_1, eigen, eigen_packed, inverse, packed_columns};
 use crate::lti::sparse::{sparse_left, sparse_right};
@@ -113,10 +113,11 @@ struct Modal {
     feed: Option<ModalFeed>,
     shape: kernel::Shape,
     /// Where its coefficients and its modal coordinates start in the propagator's packed
-    /// buffers (doubles): its own, or its group's when it is lane `lane` of a group.
+    /// buffers (doubles): its own, or its group's when it is lane `lane.0` of a group of
+    /// `lane.1` lanes.
     coef_at: usize,
     q_at: usize,
-    lane: Option<usize>,
+    lane: Option<(usize, usize)>,
 }
 
 /// A modal unit's coefficients per mode: `mu` and per input `g` (re, im).
@@ -162,20 +163,25 @@ impl Modal {
         let l = self.shape.lanes;
         match self.lane {
             None => self.q_at + 2 * (j / l) * l + j % l,
-            Some(lane) => self.q_at + 2 * j * l + lane,
+            Some((lane, width)) => self.q_at + 2 * j * width + lane,
         }
+    }
+
+    /// Doubles from a mode's real part to its imaginary part.
+    fn im_offset(&self) -> usize {
+        self.lane.map_or(self.shape.lanes, |(_, width)| width)
     }
 
     /// Its modes in order: (re, im).
     fn modes<'a>(&'a self, q: &'a [f64]) -> impl Iterator<Item = (f64, f64)> + 'a {
-        let l = self.shape.lanes;
+        let l = self.im_offset();
         (0..self.lam.len()).map(move |j| (q[self.mode_at(j)], q[self.mode_at(j) + l]))
     }
 
     fn set_mode(&self, q: &mut [f64], j: usize, re: f64, im: f64) {
         let at = self.mode_at(j);
         q[at] = re;
-        q[at + self.shape.lanes] = im;
+        q[at + self.im_offset()] = im;
     }
 
     /// Block-diagonal union of modal blocks without inputs, outputs and feeders.
@@ -269,18 +275,22 @@ struct Group {
     modes: usize,
     /// Feeder states (of every member's feeder).
     nf: usize,
+    /// Its width: the kernels' lanes, or their half width ([`Isa::half_lanes`]) for a group
+    /// that would fill only half of them.
+    lanes: usize,
     coef_at: usize,
     q_at: usize,
 }
 
 impl Group {
-    fn empty() -> Group {
+    fn empty(lanes: usize) -> Group {
         Group {
             members: Vec::new(),
             slots: Vec::new(),
             feeders: Vec::new(),
             modes: 0,
             nf: 0,
+            lanes,
             coef_at: 0,
             q_at: 0,
         }
@@ -288,32 +298,25 @@ impl Group {
 
     /// Doubles of its coefficients: the rows' ([`kernel::lane_vectors`]), then the
     /// feeders' ([`kernel::lane_feeder_vectors`]).
-    fn coef_len(&self, lanes: usize) -> usize {
-        self.rows_len(lanes) + kernel::lane_feeder_vectors(self.nf) * lanes
+    fn coef_len(&self) -> usize {
+        self.rows_len() + kernel::lane_feeder_vectors(self.nf) * self.lanes
     }
-    fn rows_len(&self, lanes: usize) -> usize {
-        kernel::lane_vectors(self.modes, self.nf) * lanes
+    fn rows_len(&self) -> usize {
+        kernel::lane_vectors(self.modes, self.nf) * self.lanes
     }
     /// Doubles of its state: the modes' rows (re, im), then the feeders' states.
-    fn state_len(&self, lanes: usize) -> usize {
-        self.modes_len(lanes) + self.nf * lanes
+    fn state_len(&self) -> usize {
+        self.modes_len() + self.nf * self.lanes
     }
-    fn modes_len(&self, lanes: usize) -> usize {
-        2 * self.modes * lanes
+    fn modes_len(&self) -> usize {
+        2 * self.modes * self.lanes
     }
 
     /// Writes its coefficients for the step `dt` into the step's stream `data` (`dense`:
     /// each dense unit's columns of `[Phi Gamma]` for `dt`, [`Dense::coefficients`]).
-    fn pack(
-        &self,
-        units: &[Unit],
-        dense: &[Option<Vec<f64>>],
-        dt: f64,
-        lanes: usize,
-        data: &mut [f64],
-    ) {
-        let (modes, nf) = (self.modes, self.nf);
-        let data = &mut data[self.coef_at..self.coef_at + self.coef_len(lanes)];
+    fn pack(&self, units: &[Unit], dense: &[Option<Vec<f64>>], dt: f64, data: &mut [f64]) {
+        let (modes, nf, lanes) = (self.modes, self.nf, self.lanes);
+        let data = &mut data[self.coef_at..self.coef_at + self.coef_len()];
         for (l, (&ui, slots)) in self.members.iter().zip(&self.slots).enumerate() {
             let Kind::Modal(m) = &units[ui].kind else {
                 unreachable!("groups are modal")
@@ -348,7 +351,7 @@ impl Group {
             let (Kind::Dense(d), Some(cols)) = (&units[f.unit].kind, &dense[f.unit]) else {
                 unreachable!("feeders are dense")
             };
-            let (rows, at) = (d.rows(), self.rows_len(lanes));
+            let (rows, at) = (d.rows(), self.rows_len());
             for j in 0..=nf {
                 for i in 0..nf {
                     data[at + (j * nf + i) * lanes + l] = cols[j * rows + i];
@@ -374,10 +377,12 @@ fn input_slot(c: usize) -> usize {
 /// one size in a group: the group steps them in its lanes). A group's rows are its longest
 /// member's modes: a shorter member's extra rows, and the lanes of a group not filled, have
 /// zero coefficients (their states stay zero and add zero). A last group less than half
-/// full is not formed (its padding would cost more than its units' own passes).
-fn lane_groups(units: &[Unit], lanes: usize) -> Vec<Group> {
+/// full is not formed (its padding would cost more than its units' own passes); one that
+/// fits in `half` lanes (the kernels' narrower width, if they have one) has that width:
+/// twelve tube patterns in 8 + 4 lanes, not in 8 + 8 (a third more coefficients to read).
+fn lane_groups(units: &[Unit], lanes: usize, half: Option<usize>) -> Vec<Group> {
     let mut groups = Vec::new();
-    let mut open = Group::empty();
+    let mut open = Group::empty(lanes);
     for (i, u) in units.iter().enumerate() {
         let Kind::Modal(m) = &u.kind else { continue };
         let nf = m.feed.as_ref().map_or(0, |f| f.states.len());
@@ -406,10 +411,14 @@ fn lane_groups(units: &[Unit], lanes: usize) -> Vec<Group> {
         open.modes = open.modes.max(m.lam.len());
         open.nf = open.nf.max(nf);
         if open.members.len() == lanes {
-            groups.push(std::mem::replace(&mut open, Group::empty()));
+            groups.push(std::mem::replace(&mut open, Group::empty(lanes)));
         }
     }
-    if 2 * open.members.len() >= lanes {
+    let r = open.members.len();
+    if let Some(h) = half.filter(|&h| r <= h && 2 * r >= h) {
+        open.lanes = h;
+        groups.push(open);
+    } else if 2 * r >= lanes {
         groups.push(open);
     }
     groups
@@ -441,7 +450,11 @@ enum TaskKind {
     /// A group: its inputs are `LANE_IN` x lanes channels (slot-major, [`NO_CHANNEL`] where
     /// a member has none), then with feeders (`nf > 0`) the lanes' feeder inputs; its
     /// outputs `LANE_OUT` x lanes ([`NO_OUTPUT`] in a lane without a member).
-    Group { modes: usize, nf: usize },
+    Group {
+        modes: usize,
+        nf: usize,
+        lanes: usize,
+    },
 }
 
 /// A modal unit's feeder term: its coefficients in the stream and the feeder's state
@@ -478,7 +491,7 @@ fn unit_io(io: &mut Vec<usize>, u: &Unit) -> ((usize, usize), (usize, usize)) {
 
 /// The units' tasks and their input and output channels (laid out already; a group's task
 /// in the place of its first member).
-fn schedule(units: &[Unit], groups: &[Group], lanes: usize) -> (Vec<Task>, Vec<usize>) {
+fn schedule(units: &[Unit], groups: &[Group]) -> (Vec<Task>, Vec<usize>) {
     let mut io = Vec::new();
     let mut tasks = Vec::new();
     // A unit outside the groups reads its feeder's own state, which comes first.
@@ -496,7 +509,7 @@ fn schedule(units: &[Unit], groups: &[Group], lanes: usize) -> (Vec<Task>, Vec<u
     };
     // A lane without a member has no channels.
     let pad = |io: &mut Vec<usize>, g: &Group, none: usize| {
-        io.extend(std::iter::repeat_n(none, lanes - g.members.len()))
+        io.extend(std::iter::repeat_n(none, g.lanes - g.members.len()))
     };
     for (i, u) in units.iter().enumerate() {
         let in_group = groups.iter().find(|g| g.members.contains(&i));
@@ -522,7 +535,7 @@ fn schedule(units: &[Unit], groups: &[Group], lanes: usize) -> (Vec<Task>, Vec<u
                     io.extend(g.members.iter().map(|&ui| units[ui].outputs[r]));
                     pad(&mut io, g, NO_OUTPUT);
                 }
-                let outputs = (at, kernel::LANE_OUT * lanes);
+                let outputs = (at, kernel::LANE_OUT * g.lanes);
                 Task {
                     inputs,
                     outputs,
@@ -531,6 +544,7 @@ fn schedule(units: &[Unit], groups: &[Group], lanes: usize) -> (Vec<Task>, Vec<u
                     kind: TaskKind::Group {
                         modes: g.modes,
                         nf: g.nf,
+                        lanes: g.lanes,
                     },
                 }
             }
@@ -600,9 +614,9 @@ struct Dense {
     /// if it is stepped on its own: it has outputs, or feeds a unit outside the groups.
     x_at: Option<usize>,
     coef_at: usize,
-    /// Where each copy of its state stepped in a group's lanes starts (state `i` at
-    /// `+ i lanes`), one per member it feeds.
-    copies: Vec<usize>,
+    /// Where each copy of its state stepped in a group's lanes starts and that group's
+    /// lanes (state `i` at `start + i lanes`), one per member it feeds.
+    copies: Vec<(usize, usize)>,
 }
 
 impl Dense {
@@ -637,7 +651,7 @@ impl Dense {
     fn x<'a>(&self, q: &'a [f64]) -> impl Iterator<Item = f64> + 'a {
         let (at, stride) = match self.x_at {
             Some(at) => (at, 1),
-            None => (self.copies[0], self.lanes),
+            None => self.copies[0],
         };
         (0..self.n()).map(move |i| q[at + i * stride])
     }
@@ -649,9 +663,9 @@ impl Dense {
             xp.fill(0.0);
             xp[..n].copy_from_slice(x);
         }
-        for &c in &self.copies {
+        for &(c, lanes) in &self.copies {
             for (i, &v) in x.iter().enumerate() {
-                q[c + i * self.lanes] = v;
+                q[c + i * lanes] = v;
             }
         }
     }
@@ -1079,6 +1093,93 @@ fn unit_partition(net: &Network, at: &DMatrix<f64>) -> Result<Partition, String>
     Ok((feeders, specs))
 }
 
+/// One group's step, in the lanes of the operations it runs with (its width).
+struct GroupStep<'a> {
+    modes: usize,
+    nf: usize,
+    /// Its input channels (slot-major, then the feeders'), and its output channels.
+    chans: &'a [usize],
+    outs: &'a [usize],
+    u_pat: &'a [f64; N_PIN + 1],
+    /// Its coefficients and its state before the step (from their starts on), its new state.
+    coef: &'a [f64],
+    q0: &'a [f64],
+    q: &'a mut [f64],
+    y_pat: &'a mut [f64; N_POUT],
+}
+
+impl GroupStep<'_> {
+    #[inline(always)]
+    fn run<O: Ops>(self, o: O) {
+        let (modes, nf, lanes) = (self.modes, self.nf, O::LANES);
+        let mut lane = Row::zero();
+        // The inputs per slot in the lanes; a slot is skipped if it is zero in every lane.
+        let (mut u, mut mask) = ([o.splat(0.0); kernel::LANE_IN], 0);
+        let (chans, feeder_chans) = self.chans.split_at(kernel::LANE_IN * lanes);
+        for (s, chans) in chans.chunks_exact(lanes).enumerate() {
+            let mut any = false;
+            for (v, &c) in lane.0.iter_mut().zip(chans) {
+                *v = self.u_pat[c];
+                any |= *v != 0.0;
+            }
+            if any {
+                mask |= 1 << s;
+                u[s] = O::vectors(&lane.0[..lanes])[0];
+            }
+        }
+        let n = kernel::lane_vectors(modes, nf) * lanes;
+        let (len, lf) = (2 * modes * lanes, nf * lanes);
+        let (coef, q0) = (self.coef, &self.q0[..len + lf]);
+        let (q, x) = self.q[..len + lf].split_at_mut(len);
+        // The feeders first (the rows' output sums read their new state).
+        if nf > 0 {
+            for (v, &c) in lane.0.iter_mut().zip(feeder_chans) {
+                *v = self.u_pat[c];
+            }
+            let uf = O::vectors(&lane.0[..lanes])[0];
+            let cols = &coef[n..n + kernel::lane_feeder_vectors(nf) * lanes];
+            let (cols, x0) = (O::vectors(cols), O::vectors(&q0[len..]));
+            kernel::lane_feeders(o, cols, x0, uf, O::vectors_mut(x));
+        }
+        let y = kernel::step_lanes(o, modes, &coef[..n], &u, mask, &q0[..len], q, O::vectors(x));
+        for (y, outs) in y.iter().zip(self.outs.chunks_exact(lanes)) {
+            for (&v, &c) in O::lanes(y).iter().zip(outs) {
+                if c != NO_OUTPUT {
+                    self.y_pat[c] = v;
+                }
+            }
+        }
+    }
+}
+
+/// One group's outputs from its state, in the lanes of the operations it runs with.
+struct GroupOutputs<'a> {
+    modes: usize,
+    nf: usize,
+    outs: &'a [usize],
+    coef: &'a [f64],
+    q: &'a [f64],
+    y_pat: &'a mut [f64; N_POUT],
+}
+
+impl GroupOutputs<'_> {
+    #[inline(always)]
+    fn run<O: Ops>(self, o: O) {
+        let (modes, nf, lanes) = (self.modes, self.nf, O::LANES);
+        let len = 2 * modes * lanes;
+        let x = O::vectors(&self.q[len..len + nf * lanes]);
+        let n = kernel::lane_vectors(modes, nf) * lanes;
+        let y = kernel::outputs_lanes(o, modes, &self.coef[..n], &self.q[..len], x);
+        for (y, outs) in y.iter().zip(self.outs.chunks_exact(lanes)) {
+            for (&v, &c) in O::lanes(y).iter().zip(outs) {
+                if c != NO_OUTPUT {
+                    self.y_pat[c] = v;
+                }
+            }
+        }
+    }
+}
+
 impl FastPropagator {
     /// Decomposes the network and prepares the step `dt`, for this process's instruction
     /// set ([`Isa::selected`]).
@@ -1102,8 +1203,7 @@ impl FastPropagator {
         let (mut units, owner) = Self::units(&at, &b_pat, &c_pat, feeders, specs, simd)?;
         // The units' places in the packed buffers (in unit order: feeders first), a group's
         // where its first member is.
-        let lanes = isa.lanes();
-        let mut groups = lane_groups(&units, lanes);
+        let mut groups = lane_groups(&units, isa.lanes(), isa.half_lanes());
         // A dense unit is stepped on its own unless it only feeds group members (which step
         // it in their lanes) and has no outputs.
         let grouped = |k: usize| groups.iter().any(|g| g.members.contains(&k));
@@ -1125,12 +1225,12 @@ impl FastPropagator {
                     if lane == 0 {
                         g.coef_at = coef_len;
                         g.q_at = q_len;
-                        coef_len += g.coef_len(lanes);
-                        q_len += g.state_len(lanes);
+                        coef_len += g.coef_len();
+                        q_len += g.state_len();
                     }
                     m.coef_at = g.coef_at;
                     m.q_at = g.q_at;
-                    m.lane = Some(lane);
+                    m.lane = Some((lane, g.lanes));
                 }
                 Kind::Modal(m) => {
                     m.coef_at = coef_len;
@@ -1156,12 +1256,12 @@ impl FastPropagator {
             for (l, f) in g.feeders.iter().enumerate() {
                 if let Some(f) = *f {
                     if let Kind::Dense(d) = &mut units[f].kind {
-                        d.copies.push(g.q_at + g.modes_len(lanes) + l);
+                        d.copies.push((g.q_at + g.modes_len() + l, g.lanes));
                     }
                 }
             }
         }
-        let (tasks, io) = schedule(&units, &groups, lanes);
+        let (tasks, io) = schedule(&units, &groups);
         let rows = transform_rows(isa);
         let mut tube_cols = Packed::zeros(N_TUBES * rows);
         let mut pat_cols = Packed::zeros(N_TUBES * rows);
@@ -1607,7 +1707,6 @@ impl FastPropagator {
         }
         let mut coef = Packed::zeros(self.coef_len);
         let data = coef.as_mut_slice();
-        let lanes = self.simd.isa().lanes();
         // Each dense unit's columns once, whether it is stepped on its own or in the lanes
         // of the members it feeds (or both).
         let dense: Vec<Option<Vec<f64>>> = self
@@ -1619,7 +1718,7 @@ impl FastPropagator {
             })
             .collect();
         for g in &self.groups {
-            g.pack(&self.units, &dense, dt, lanes, data);
+            g.pack(&self.units, &dense, dt, data);
         }
         for (u, cols) in self.units.iter().zip(&dense) {
             match &u.kind {
@@ -1673,6 +1772,7 @@ impl FastPropagator {
             y_unit: &'a mut [f64],
             fed_from: usize,
             backwards: bool,
+            half: Option<Half>,
         }
         impl Kernel for Run<'_> {
             /// Whether the states that reach no output stayed finite.
@@ -1735,58 +1835,22 @@ impl FastPropagator {
                             );
                             nan = kernel::add_times_zero(o, x, nan);
                         }
-                        TaskKind::Group { modes, nf } => {
-                            let lanes = O::LANES;
-                            let mut lane = Row::zero();
-                            // The inputs per slot in the lanes; a slot is skipped if it is
-                            // zero in every lane.
-                            let (mut u, mut mask) = ([o.splat(0.0); kernel::LANE_IN], 0);
-                            let chans = &self.io[at..at + kernel::LANE_IN * lanes];
-                            for (s, chans) in chans.chunks_exact(lanes).enumerate() {
-                                let mut any = false;
-                                for (v, &c) in lane.0.iter_mut().zip(chans) {
-                                    *v = self.u_pat[c];
-                                    any |= *v != 0.0;
-                                }
-                                if any {
-                                    mask |= 1 << s;
-                                    u[s] = O::vectors(&lane.0[..lanes])[0];
-                                }
-                            }
-                            let n = kernel::lane_vectors(modes, nf) * lanes;
-                            let (len, lf) = (2 * modes * lanes, nf * lanes);
-                            let coef = &self.coef[task.coef_at..];
-                            let q0 = &self.q0[task.q_at..task.q_at + len + lf];
-                            let (q, x) = q[..len + lf].split_at_mut(len);
-                            // The feeders first (the rows' output sums read their new state).
-                            if nf > 0 {
-                                let chans = &self.io[at + kernel::LANE_IN * lanes..][..lanes];
-                                for (v, &c) in lane.0.iter_mut().zip(chans) {
-                                    *v = self.u_pat[c];
-                                }
-                                let uf = O::vectors(&lane.0[..lanes])[0];
-                                let cols = &coef[n..n + kernel::lane_feeder_vectors(nf) * lanes];
-                                let (cols, x0) = (O::vectors(cols), O::vectors(&q0[len..]));
-                                kernel::lane_feeders(o, cols, x0, uf, O::vectors_mut(x));
-                            }
-                            let y = kernel::step_lanes(
-                                o,
+                        TaskKind::Group { modes, nf, lanes } => {
+                            let group = GroupStep {
                                 modes,
-                                &coef[..n],
-                                &u,
-                                mask,
-                                &q0[..len],
+                                nf,
+                                chans: &self.io[at..at + ni],
+                                outs: &self.io[task.outputs.0..][..task.outputs.1],
+                                u_pat: self.u_pat,
+                                coef: &self.coef[task.coef_at..],
+                                q0: &self.q0[task.q_at..],
                                 q,
-                                O::vectors(x),
-                            );
-                            let (at, no) = task.outputs;
-                            let outs = &self.io[at..at + no];
-                            for (y, outs) in y.iter().zip(outs.chunks_exact(lanes)) {
-                                for (&v, &c) in O::lanes(y).iter().zip(outs) {
-                                    if c != NO_OUTPUT {
-                                        self.y_pat[c] = v;
-                                    }
-                                }
+                                y_pat: self.y_pat,
+                            };
+                            if lanes == O::LANES {
+                                group.run(o);
+                            } else {
+                                group.run(self.half.expect("a level with a half width"));
                             }
                         }
                     }
@@ -1806,6 +1870,7 @@ impl FastPropagator {
             y_unit: &mut self.y_unit,
             fed_from: self.fed_from,
             backwards: self.backwards,
+            half: self.simd.half(),
         });
         self.backwards = !self.backwards;
         self.dense_outputs();
@@ -1852,6 +1917,7 @@ impl FastPropagator {
             q: &'a [f64],
             y_pat: &'a mut [f64; N_POUT],
             y_unit: &'a mut [f64],
+            half: Option<Half>,
         }
         impl Kernel for Run<'_> {
             type Output = ();
@@ -1870,25 +1936,19 @@ impl FastPropagator {
                                 self.y_pat[c] = v;
                             }
                         }
-                        TaskKind::Group { modes, nf } => {
-                            let lanes = O::LANES;
-                            let len = 2 * modes * lanes;
-                            let x = O::vectors(&q[len..len + nf * lanes]);
-                            let n = kernel::lane_vectors(modes, nf) * lanes;
-                            let y = kernel::outputs_lanes(
-                                o,
+                        TaskKind::Group { modes, nf, lanes } => {
+                            let group = GroupOutputs {
                                 modes,
-                                &self.coef[task.coef_at..task.coef_at + n],
-                                &q[..len],
-                                x,
-                            );
-                            let outs = &self.io[at..at + no];
-                            for (y, outs) in y.iter().zip(outs.chunks_exact(lanes)) {
-                                for (&v, &c) in O::lanes(y).iter().zip(outs) {
-                                    if c != NO_OUTPUT {
-                                        self.y_pat[c] = v;
-                                    }
-                                }
+                                nf,
+                                outs: &self.io[at..at + no],
+                                coef: &self.coef[task.coef_at..],
+                                q,
+                                y_pat: self.y_pat,
+                            };
+                            if lanes == O::LANES {
+                                group.run(o);
+                            } else {
+                                group.run(self.half.expect("a level with a half width"));
                             }
                         }
                         TaskKind::Dense { .. } => {}
@@ -1904,6 +1964,7 @@ impl FastPropagator {
             q: self.q.as_slice(),
             y_pat: &mut self.y_pat,
             y_unit: &mut self.y_unit,
+            half: self.simd.half(),
         });
         self.dense_outputs();
     }
@@ -2107,7 +2168,6 @@ impl FastPropagator {
     /// the linear regime it reads only its noise slot's; the other units read all of theirs),
     /// the state buffer, the dense units' output rows and the pattern transforms.
     pub fn bytes_per_step(&self, with_excess: bool, with_voltage: bool) -> usize {
-        let lanes = self.simd.isa().lanes();
         let active = [with_voltage, true, with_excess];
         let skipped: usize = self
             .groups
@@ -2118,7 +2178,7 @@ impl FastPropagator {
                     .count()
                     * 2
                     * g.modes
-                    * lanes
+                    * g.lanes
             })
             .sum();
         let dense_c: usize = self
@@ -2173,5 +2233,32 @@ impl FastPropagator {
         // Pattern transforms: noise (and excess) in, u_us and p out (12 x 12 each).
         let transforms = 2 + 1 + usize::from(with_excess);
         f + transforms * 2 * N_TUBES * N_TUBES + usize::from(with_voltage) * 72
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_twelve_tube_patterns_fill_their_groups_lanes_on_every_level() {
+        // Each group is as wide as the kernels' vectors or their half width, and the
+        // symmetric rig's twelve pattern units fill the lanes (8 + 4 with AVX-512, not 8 + 8:
+        // padded lanes cost their coefficients' bytes in every step).
+        let cfg = crate::plant::PlantConfig::default();
+        let net = network::build(&cfg.rig, cfg.rig.speakers.gain).unwrap();
+        for isa in Isa::available() {
+            let p = FastPropagator::with_isa(&net, cfg.internal_dt(), isa).unwrap();
+            let widths: Vec<usize> = p.groups.iter().map(|g| g.lanes).collect();
+            let members: usize = p.groups.iter().map(|g| g.members.len()).sum();
+            assert_eq!(members, N_TUBES, "{isa:?}");
+            assert_eq!(widths.iter().sum::<usize>(), N_TUBES, "{isa:?}: {widths:?}");
+            for &w in &widths {
+                assert!(
+                    w == isa.lanes() || Some(w) == isa.half_lanes(),
+                    "{isa:?}: {w}"
+                );
+            }
+        }
     }
 }

@@ -61,6 +61,13 @@ impl Isa {
         }
     }
 
+    /// The narrower width this level also runs, with the same rounding (fused
+    /// multiply-adds), for data that would fill only half its vectors: AVX-512's 4-lane
+    /// (AVX2) vectors.
+    pub fn half_lanes(self) -> Option<usize> {
+        (self == Isa::Avx512).then_some(4)
+    }
+
     /// Whether this level fuses multiply-adds (one rounding instead of two).
     pub fn fused(self) -> bool {
         self != Isa::Sse2
@@ -144,6 +151,16 @@ impl Token {
         }
     }
 
+    /// The operations of [`Isa::half_lanes`]: AVX-512's AVX2 + FMA subset. Called inside
+    /// the level's own context ([`Token::run`]), they compile for its target features.
+    pub(crate) fn half(self) -> Option<Half> {
+        match self {
+            #[cfg(target_arch = "x86_64")]
+            Token::V4(s) => Some(Pulp(*s)),
+            _ => None,
+        }
+    }
+
     /// Runs `op` with the level's vector operations (compiled for its target features).
     #[inline(always)]
     pub(crate) fn run<Op: Kernel>(self, op: Op) -> Op::Output {
@@ -156,6 +173,12 @@ impl Token {
         }
     }
 }
+
+/// The operations of a level's half width ([`Token::half`]).
+#[cfg(target_arch = "x86_64")]
+pub(crate) type Half = Pulp<pulp::x86::V3>;
+#[cfg(not(target_arch = "x86_64"))]
+pub(crate) type Half = Sse2;
 
 /// A computation written once over [`Ops`], run by [`Token::run`] for each level.
 pub(crate) trait Kernel {

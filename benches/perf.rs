@@ -251,11 +251,15 @@ fn main() {
     let limit = |f: usize, b: usize, peak: f64, bw: f64| {
         (f as f64 / (peak * 1e3)).max(b as f64 / (bw * 1e3))
     };
+    // Each level's own plant: its packing (lanes) sets the bytes it reads and the padding
+    // lanes it computes.
     let machine: Vec<(f64, f64)> = levels
         .iter()
-        .map(|&i| {
+        .zip(&fresh)
+        .map(|(&i, p)| {
             let peak = throughput::mul_add_gflops(i, 3).unwrap();
-            let bw = throughput::read_gbps(i, bytes, 3).unwrap();
+            let b = p.bytes_per_step(false, false).unwrap_or(0);
+            let bw = throughput::read_gbps(i, b, 3).unwrap();
             (peak, bw)
         })
         .collect();
@@ -310,15 +314,24 @@ fn main() {
                 .join(" ")
         ),
     );
-    for ((&i, &us), &(pk, b)) in levels.iter().zip(&us_levels).zip(&machine) {
-        let own = limit(flops, bytes, pk, b);
+    for (((&i, &us), &(pk, b)), p) in levels.iter().zip(&us_levels).zip(&machine).zip(&fresh) {
+        let (f, by) = (
+            p.flops_per_step(false, false).unwrap_or(0),
+            p.bytes_per_step(false, false).unwrap_or(0),
+        );
+        let own = limit(f, by, pk, b);
         row(
             &format!(
-                "    {}: library step; its peak {pk:.0} GFLOP/s, {b:.0} GB/s",
-                i.name()
+                "    {}: library step; {:.1} kB at {b:.0} GB/s, peak {pk:.0} GFLOP/s",
+                i.name(),
+                by as f64 / 1e3
             ),
             format!("{us:.2} us"),
-            format!("{:.1}x own, {:.1}x best limit", us / own, us / limit_us),
+            format!(
+                "{:.1}x own, {:.1}x selected's limit",
+                us / own,
+                us / limit_us
+            ),
         );
     }
     // The SSE2 measure of the limit (wide::f64x4 mul + add, the definition before the

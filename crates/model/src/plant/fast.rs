@@ -23,7 +23,7 @@
 
 use super::exact::{speaker_patterns, tube_pattern_columns, Transformed};
 use super::kernel;
-use super::simd::{Half, Isa, Kernel, Ops, Packed, Token};
+use super::simd::{HalfToken, Isa, Kernel, Ops, Packed, Token};
 use crate::lti::c2d::c2d_zoh;
 use crate::lti::eig::{condition_1, eigen, eigen_packed, inverse, packed_columns};
 use crate::lti::sparse::{sparse_left, sparse_right};
@@ -1108,14 +1108,16 @@ struct GroupStep<'a> {
     y_pat: &'a mut [f64; N_POUT],
 }
 
-impl GroupStep<'_> {
+impl Kernel for GroupStep<'_> {
+    type Output = ();
     #[inline(always)]
     fn run<O: Ops>(self, o: O) {
         let (modes, nf, lanes) = (self.modes, self.nf, O::LANES);
         let mut lane = Row::zero();
         // The inputs per slot in the lanes; a slot is skipped if it is zero in every lane.
         let (mut u, mut mask) = ([o.splat(0.0); kernel::LANE_IN], 0);
-        let (chans, feeder_chans) = self.chans.split_at(kernel::LANE_IN * lanes);
+        // Slices of constant lengths (the loops unroll).
+        let chans = &self.chans[..kernel::LANE_IN * lanes];
         for (s, chans) in chans.chunks_exact(lanes).enumerate() {
             let mut any = false;
             for (v, &c) in lane.0.iter_mut().zip(chans) {
@@ -1133,6 +1135,7 @@ impl GroupStep<'_> {
         let (q, x) = self.q[..len + lf].split_at_mut(len);
         // The feeders first (the rows' output sums read their new state).
         if nf > 0 {
+            let feeder_chans = &self.chans[kernel::LANE_IN * lanes..][..lanes];
             for (v, &c) in lane.0.iter_mut().zip(feeder_chans) {
                 *v = self.u_pat[c];
             }
@@ -1162,7 +1165,8 @@ struct GroupOutputs<'a> {
     y_pat: &'a mut [f64; N_POUT],
 }
 
-impl GroupOutputs<'_> {
+impl Kernel for GroupOutputs<'_> {
+    type Output = ();
     #[inline(always)]
     fn run<O: Ops>(self, o: O) {
         let (modes, nf, lanes) = (self.modes, self.nf, O::LANES);
@@ -1772,7 +1776,7 @@ impl FastPropagator {
             y_unit: &'a mut [f64],
             fed_from: usize,
             backwards: bool,
-            half: Option<Half>,
+            half: Option<HalfToken>,
         }
         impl Kernel for Run<'_> {
             /// Whether the states that reach no output stayed finite.
@@ -1850,7 +1854,7 @@ impl FastPropagator {
                             if lanes == O::LANES {
                                 group.run(o);
                             } else {
-                                group.run(self.half.expect("a level with a half width"));
+                                self.half.expect("a level with a half width").run(group);
                             }
                         }
                     }
@@ -1917,7 +1921,7 @@ impl FastPropagator {
             q: &'a [f64],
             y_pat: &'a mut [f64; N_POUT],
             y_unit: &'a mut [f64],
-            half: Option<Half>,
+            half: Option<HalfToken>,
         }
         impl Kernel for Run<'_> {
             type Output = ();
@@ -1948,7 +1952,7 @@ impl FastPropagator {
                             if lanes == O::LANES {
                                 group.run(o);
                             } else {
-                                group.run(self.half.expect("a level with a half width"));
+                                self.half.expect("a level with a half width").run(group);
                             }
                         }
                         TaskKind::Dense { .. } => {}

@@ -53,7 +53,8 @@ impl Isa {
             .find(|i| i.name().eq_ignore_ascii_case(s))
     }
 
-    /// Doubles per SIMD vector, which is also the packing width of the kernels' data.
+    /// Doubles per SIMD vector, which is also the packing width of the kernels' data (a lane
+    /// group that would fill only half of them is packed at [`Isa::half_lanes`]).
     pub fn lanes(self) -> usize {
         match self {
             Isa::Sse2 | Isa::Avx2 => 4,
@@ -151,12 +152,11 @@ impl Token {
         }
     }
 
-    /// The operations of [`Isa::half_lanes`]: AVX-512's AVX2 + FMA subset. Called inside
-    /// the level's own context ([`Token::run`]), they compile for its target features.
-    pub(crate) fn half(self) -> Option<Half> {
+    /// The level of [`Isa::half_lanes`]: AVX-512's AVX2 + FMA subset.
+    pub(crate) fn half(self) -> Option<HalfToken> {
         match self {
             #[cfg(target_arch = "x86_64")]
-            Token::V4(s) => Some(Pulp(*s)),
+            Token::V4(s) => Some(HalfToken(*s)),
             _ => None,
         }
     }
@@ -174,11 +174,24 @@ impl Token {
     }
 }
 
-/// The operations of a level's half width ([`Token::half`]).
-#[cfg(target_arch = "x86_64")]
-pub(crate) type Half = Pulp<pulp::x86::V3>;
-#[cfg(not(target_arch = "x86_64"))]
-pub(crate) type Half = Sse2;
+/// A level's half width ([`Token::half`]), for the few kernels whose data fill only half
+/// its vectors. Its own call into its own target-feature context, not inlined operations in
+/// the caller's: a second copy of a kernel inlined into the step's pass made the pass of
+/// every level slower (callgrind, AVX2: 13 % more instructions per step).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct HalfToken(#[cfg(target_arch = "x86_64")] pulp::x86::V3);
+
+impl HalfToken {
+    pub(crate) fn run<Op: Kernel>(self, op: Op) -> Op::Output {
+        #[cfg(target_arch = "x86_64")]
+        return pulp::Simd::vectorize(self.0, Fma(op));
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            drop(op);
+            unreachable!("no half width on this architecture")
+        }
+    }
+}
 
 /// A computation written once over [`Ops`], run by [`Token::run`] for each level.
 pub(crate) trait Kernel {

@@ -1145,11 +1145,18 @@ impl Kernel for GroupStep<'_> {
             kernel::lane_feeders(o, cols, x0, uf, O::vectors_mut(x));
         }
         let y = kernel::step_lanes(o, modes, &coef[..n], &u, mask, &q0[..len], q, O::vectors(x));
-        for (y, outs) in y.iter().zip(self.outs.chunks_exact(lanes)) {
-            for (&v, &c) in O::lanes(y).iter().zip(outs) {
-                if c != NO_OUTPUT {
-                    self.y_pat[c] = v;
-                }
+        scatter_lanes::<O>(&y, self.outs, self.y_pat);
+    }
+}
+
+/// A group's output rows in the lanes into the pattern outputs (a lane without a member has
+/// none).
+#[inline(always)]
+fn scatter_lanes<O: Ops>(y: &[O::V; kernel::LANE_OUT], outs: &[usize], y_pat: &mut [f64; N_POUT]) {
+    for (y, outs) in y.iter().zip(outs.chunks_exact(O::LANES)) {
+        for (&v, &c) in O::lanes(y).iter().zip(outs) {
+            if c != NO_OUTPUT {
+                y_pat[c] = v;
             }
         }
     }
@@ -1174,13 +1181,7 @@ impl Kernel for GroupOutputs<'_> {
         let x = O::vectors(&self.q[len..len + nf * lanes]);
         let n = kernel::lane_vectors(modes, nf) * lanes;
         let y = kernel::outputs_lanes(o, modes, &self.coef[..n], &self.q[..len], x);
-        for (y, outs) in y.iter().zip(self.outs.chunks_exact(lanes)) {
-            for (&v, &c) in O::lanes(y).iter().zip(outs) {
-                if c != NO_OUTPUT {
-                    self.y_pat[c] = v;
-                }
-            }
-        }
+        scatter_lanes::<O>(&y, self.outs, self.y_pat);
     }
 }
 

@@ -1162,6 +1162,17 @@ fn scatter_lanes<O: Ops>(y: &[O::V; kernel::LANE_OUT], outs: &[usize], y_pat: &m
     }
 }
 
+/// Runs a group's kernel at the group's width: the level's own, or its half width (a
+/// call into that level's context, [`HalfToken`]).
+#[inline(always)]
+fn at_width<O: Ops, K: Kernel<Output = ()>>(o: O, lanes: usize, half: Option<HalfToken>, k: K) {
+    if lanes == O::LANES {
+        k.run(o);
+    } else {
+        half.expect("a level with a half width").run(k);
+    }
+}
+
 /// One group's outputs from its state, in the lanes of the operations it runs with.
 struct GroupOutputs<'a> {
     modes: usize,
@@ -1852,11 +1863,7 @@ impl FastPropagator {
                                 q,
                                 y_pat: self.y_pat,
                             };
-                            if lanes == O::LANES {
-                                group.run(o);
-                            } else {
-                                self.half.expect("a level with a half width").run(group);
-                            }
+                            at_width(o, lanes, self.half, group);
                         }
                     }
                 }
@@ -1950,11 +1957,7 @@ impl FastPropagator {
                                 q,
                                 y_pat: self.y_pat,
                             };
-                            if lanes == O::LANES {
-                                group.run(o);
-                            } else {
-                                self.half.expect("a level with a half width").run(group);
-                            }
+                            at_width(o, lanes, self.half, group);
                         }
                         TaskKind::Dense { .. } => {}
                     }

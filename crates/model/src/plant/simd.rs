@@ -471,38 +471,62 @@ pub mod throughput {
         Some(best)
     }
 
-    /// A step's memory traffic without its arithmetic: one pass reading `coef` (4
-    /// accumulators) and a state buffer, writing the other (the buffers swapped each pass,
-    /// as the step swaps its states). Returns seconds per pass.
-    struct Traffic<'a> {
+    /// A step's memory traffic without its arithmetic: one pass reading `coef` and a state
+    /// buffer, writing the other (the buffers swapped each pass, as the step swaps its
+    /// states), in alternate directions as the step's passes run (each pass starts on the
+    /// lines the last one ended on, which are still cached). Returns seconds per pass.
+    struct Traffic<'a, const C: usize> {
         coef: &'a Packed,
         states: [&'a mut Packed; 2],
         reps: usize,
     }
 
-    impl Kernel for Traffic<'_> {
+    impl<const C: usize> Kernel for Traffic<'_, C> {
         type Output = f64;
         #[inline(always)]
         fn run<O: Ops>(self, o: O) -> f64 {
             let [a, b] = self.states;
-            let mut acc = [o.splat(0.0); 4];
+            let mut acc = [o.splat(0.0); C];
             let one = o.splat(1.0);
             let t = Instant::now();
             for r in 0..self.reps {
-                accumulate(o, self.coef, &mut acc);
                 let (src, dst) = if r % 2 == 0 {
                     (&*a, &mut *b)
                 } else {
                     (&*b, &mut *a)
                 };
+                let coef = O::vectors(std::hint::black_box(self.coef).as_slice());
                 let dst = O::vectors_mut(std::hint::black_box(dst).as_mut_slice());
-                for (d, s) in dst.iter_mut().zip(O::vectors(src.as_slice())) {
-                    *d = o.add(*s, one);
+                let src = O::vectors(src.as_slice());
+                if r % 2 == 0 {
+                    sum_into(o, coef.chunks_exact(C), &mut acc);
+                    for (d, s) in dst.iter_mut().zip(src) {
+                        *d = o.add(*s, one);
+                    }
+                } else {
+                    for (d, s) in dst.iter_mut().zip(src).rev() {
+                        *d = o.add(*s, one);
+                    }
+                    sum_into(o, coef.chunks_exact(C).rev(), &mut acc);
                 }
             }
             let s: f64 = acc.iter().map(|x| o.sum(*x)).sum();
             std::hint::black_box((s, &a, &b));
             t.elapsed().as_secs_f64() / self.reps as f64
+        }
+    }
+
+    /// Adds chunks of `C` vectors into `C` accumulators.
+    #[inline(always)]
+    fn sum_into<'a, O: Ops + 'a, const C: usize>(
+        o: O,
+        chunks: impl Iterator<Item = &'a [O::V]>,
+        acc: &mut [O::V; C],
+    ) {
+        for c in chunks {
+            for (a, x) in acc.iter_mut().zip(c) {
+                *a = o.add(*a, *x);
+            }
         }
     }
 
@@ -519,11 +543,17 @@ pub mod throughput {
         let reps = (2_000_000_000 / (read + state).max(1)).max(2);
         let best = (0..tries)
             .map(|_| {
-                t.run(Traffic {
+                let four = t.run(Traffic::<4> {
                     coef: &coef,
                     states: [&mut a, &mut b],
                     reps,
-                })
+                });
+                let eight = t.run(Traffic::<8> {
+                    coef: &coef,
+                    states: [&mut a, &mut b],
+                    reps,
+                });
+                four.min(eight)
             })
             .fold(f64::INFINITY, f64::min);
         Some(best)

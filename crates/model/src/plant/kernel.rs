@@ -726,18 +726,27 @@ fn lane_rows<O: Ops, const MASK: usize>(
     let (q, _) = q.as_chunks_mut::<2>();
     let n = q.len().min(base.len());
     let (q, base, q0) = (&mut q[..n], &base[..n], &q0.as_chunks::<2>().0[..n]);
-    let g = g.map(|g| &g[..n]);
+    // Each input's slice by its own name: indexed through the array, they left a bounds
+    // check in the loop (and the pattern fails to compile if LANE_IN changes).
+    let [g0, g1, g2] = g;
+    let (g0, g1, g2) = (&g0[..n], &g1[..n], &g2[..n]);
     for j in 0..n {
         let k = &base[j];
         let (xr, xi) = (q0[j][0], q0[j][1]);
         let (mr, mi) = (k[0], k[1]);
         let mut nr = o.neg_mul_add(mi, xi, o.mul(mr, xr));
         let mut ni = o.mul_add(mr, xi, o.mul(mi, xr));
-        for i in 0..LANE_IN {
-            if MASK & (1 << i) != 0 {
-                nr = o.mul_add(g[i][j][0], u[i], nr);
-                ni = o.mul_add(g[i][j][1], u[i], ni);
-            }
+        let input = |g: &[[O::V; 2]], u: O::V, (nr, ni)| {
+            (o.mul_add(g[j][0], u, nr), o.mul_add(g[j][1], u, ni))
+        };
+        if MASK & 1 != 0 {
+            (nr, ni) = input(g0, u[0], (nr, ni));
+        }
+        if MASK & 2 != 0 {
+            (nr, ni) = input(g1, u[1], (nr, ni));
+        }
+        if MASK & 4 != 0 {
+            (nr, ni) = input(g2, u[2], (nr, ni));
         }
         q[j] = [nr, ni];
         for r in 0..LANE_OUT {

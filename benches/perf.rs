@@ -289,7 +289,8 @@ fn main() {
         format!("doStep at {:.1}x the limit", us_step / limit_us),
     );
     // The limit with the writes too: the step's traffic (its reads, and the new state
-    // written into the other buffer) timed without its arithmetic.
+    // written into the other buffer) timed without its arithmetic, its passes alternating
+    // in direction as the step's do.
     let written = lib.state_bytes_per_step().unwrap_or(0);
     let traffic_us = throughput::traffic_seconds(isa, bytes, written, 3).unwrap() * 1e6;
     let limit_rw = (flops as f64 / (peak * 1e3)).max(traffic_us);

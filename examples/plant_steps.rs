@@ -1,4 +1,6 @@
-//! A loop of plant steps for profilers (the linear regime of the perf bench's doStep row):
+//! A loop of plant steps for profilers (the linear regime of the perf bench's doStep row:
+//! the open-loop plant is unstable and saturates within seconds, so it restarts from its
+//! initial state every simulated second):
 //! `cargo build --profile profiling --example plant_steps`, then for example
 //! `RIJKE_SIMD=avx2 valgrind --tool=callgrind target/profiling/examples/plant_steps 10000`
 //! (instructions per step, the same on a loaded host; valgrind runs no AVX-512) or
@@ -17,8 +19,12 @@ fn main() -> Result<(), String> {
         u_sat: 1e6, // no saturation: the linear regime
         ..PlantConfig::default()
     })?;
+    let start = plant.state();
     let t = std::time::Instant::now();
-    for _ in 0..steps {
+    for k in 0..steps {
+        if k % 8192 == 8191 {
+            plant.restore(&start)?;
+        }
         plant.step(&[0.0; 6], 1.0 / 8192.0)?;
     }
     println!(

@@ -430,11 +430,7 @@ pub mod throughput {
     #[inline(always)]
     fn accumulate<O: Ops, const C: usize>(o: O, data: &Packed, acc: &mut [O::V; C]) -> usize {
         let v = O::vectors(std::hint::black_box(data).as_slice());
-        for c in v.chunks_exact(C) {
-            for (a, x) in acc.iter_mut().zip(c) {
-                *a = o.add(*a, *x);
-            }
-        }
+        sum_into(o, v.chunks_exact(C), acc);
         v.len() / C * C
     }
 

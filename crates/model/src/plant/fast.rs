@@ -449,11 +449,14 @@ enum TaskKind {
     Dense { n: usize, rows: usize },
     /// A group: its inputs are `LANE_IN` x lanes channels (slot-major, [`NO_CHANNEL`] where
     /// a member has none), then with feeders (`nf > 0`) the lanes' feeder inputs; its
-    /// outputs `LANE_OUT` x lanes ([`NO_OUTPUT`] in a lane without a member).
+    /// outputs `LANE_OUT` x lanes ([`NO_OUTPUT`] in a lane without a member). `runs[s]`:
+    /// the first channel of slot `s` where its lanes read consecutive channels (the noise
+    /// and excess patterns of full groups), which the step copies as one vector.
     Group {
         modes: usize,
         nf: usize,
         lanes: usize,
+        runs: [Option<usize>; kernel::LANE_IN],
     },
 }
 
@@ -530,6 +533,12 @@ fn schedule(units: &[Unit], groups: &[Group]) -> (Vec<Task>, Vec<usize>) {
                     pad(&mut io, g, NO_CHANNEL);
                 }
                 let inputs = (at, io.len() - at);
+                let runs = std::array::from_fn(|s| {
+                    let chans = &io[at + s * g.lanes..][..g.lanes];
+                    let c0 = chans[0];
+                    let run = chans.iter().enumerate().all(|(l, &c)| c == c0 + l);
+                    (run && c0 + g.lanes <= N_PIN + 1).then_some(c0)
+                });
                 let at = io.len();
                 for r in 0..kernel::LANE_OUT {
                     io.extend(g.members.iter().map(|&ui| units[ui].outputs[r]));
@@ -545,6 +554,7 @@ fn schedule(units: &[Unit], groups: &[Group]) -> (Vec<Task>, Vec<usize>) {
                         modes: g.modes,
                         nf: g.nf,
                         lanes: g.lanes,
+                        runs,
                     },
                 }
             }
@@ -1099,6 +1109,8 @@ struct GroupStep<'a> {
     nf: usize,
     /// Its input channels (slot-major, then the feeders'), and its output channels.
     chans: &'a [usize],
+    /// Slots whose lanes read consecutive channels, from their first ([`TaskKind::Group`]).
+    runs: [Option<usize>; kernel::LANE_IN],
     outs: &'a [usize],
     u_pat: &'a [f64; N_PIN + 1],
     /// Its coefficients and its state before the step (from their starts on), its new state.
@@ -1119,14 +1131,21 @@ impl Kernel for GroupStep<'_> {
         // Slices of constant lengths (the loops unroll).
         let chans = &self.chans[..kernel::LANE_IN * lanes];
         for (s, chans) in chans.chunks_exact(lanes).enumerate() {
-            let mut any = false;
-            for (v, &c) in lane.0.iter_mut().zip(chans) {
-                *v = self.u_pat[c];
-                any |= *v != 0.0;
+            let lane = &mut lane.0[..lanes];
+            match self.runs[s] {
+                // One copy (a vector load and store) instead of a load and store per lane.
+                Some(c0) => lane.copy_from_slice(&self.u_pat[c0..c0 + lanes]),
+                None => {
+                    for (v, &c) in lane.iter_mut().zip(chans) {
+                        *v = self.u_pat[c];
+                    }
+                }
             }
+            // Nonzero (NaN too) in some lane: the bits without the sign, or-ed.
+            let any = lane.iter().fold(0, |a, v| a | (v.to_bits() << 1)) != 0;
             if any {
                 mask |= 1 << s;
-                u[s] = O::vectors(&lane.0[..lanes])[0];
+                u[s] = O::vectors(lane)[0];
             }
         }
         let n = kernel::lane_vectors(modes, nf) * lanes;
@@ -1851,11 +1870,17 @@ impl FastPropagator {
                             );
                             nan = kernel::add_times_zero(o, x, nan);
                         }
-                        TaskKind::Group { modes, nf, lanes } => {
+                        TaskKind::Group {
+                            modes,
+                            nf,
+                            lanes,
+                            runs,
+                        } => {
                             let group = GroupStep {
                                 modes,
                                 nf,
                                 chans: &self.io[at..at + ni],
+                                runs,
                                 outs: &self.io[task.outputs.0..][..task.outputs.1],
                                 u_pat: self.u_pat,
                                 coef: &self.coef[task.coef_at..],
@@ -1948,7 +1973,9 @@ impl FastPropagator {
                                 self.y_pat[c] = v;
                             }
                         }
-                        TaskKind::Group { modes, nf, lanes } => {
+                        TaskKind::Group {
+                            modes, nf, lanes, ..
+                        } => {
                             let group = GroupOutputs {
                                 modes,
                                 nf,
@@ -2267,6 +2294,34 @@ mod tests {
                     "{isa:?}: {w}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn a_slot_copied_as_one_vector_reads_its_lanes_own_channels() {
+        // The step copies a slot whose lanes read consecutive channels in one piece: the
+        // noise and excess patterns of every group of the symmetric rig (the voltage slot
+        // only where its members' speaker patterns are consecutive: members without one
+        // are gathered lane by lane).
+        let cfg = crate::plant::PlantConfig::default();
+        let net = network::build(&cfg.rig, cfg.rig.speakers.gain).unwrap();
+        for isa in Isa::available() {
+            let p = FastPropagator::with_isa(&net, cfg.internal_dt(), isa).unwrap();
+            let mut groups = 0;
+            for t in &p.tasks {
+                let TaskKind::Group { lanes, runs, .. } = t.kind else {
+                    continue;
+                };
+                groups += 1;
+                let chans = &p.io[t.inputs.0..][..kernel::LANE_IN * lanes];
+                for (s, chans) in chans.chunks_exact(lanes).enumerate() {
+                    if let Some(c0) = runs[s] {
+                        assert_eq!(chans, &(c0..c0 + lanes).collect::<Vec<_>>()[..]);
+                    }
+                }
+                assert!(runs[1].is_some() && runs[2].is_some(), "{isa:?}: {runs:?}");
+            }
+            assert_eq!(groups, p.groups.len());
         }
     }
 }

@@ -573,6 +573,20 @@ fn fast_propagation_matches_the_reference_in_every_state() {
             isa.name()
         );
         assert!(worst < 1e-8, "{isa:?}: relative deviation {worst:e}");
+        // Steps shorter than the internal one (each a step of another length, whose
+        // coefficients the fast propagation computes apart from the nominal ones).
+        let (mut refp, mut fast2) = (refp0.clone(), Plant::with_isa(cfg.clone(), isa).unwrap());
+        fast2.import(&refp).unwrap();
+        for _ in 0..200 {
+            refp.step(&[0.0; 6], 1e-4).unwrap();
+            fast2.step(&[0.0; 6], 1e-4).unwrap();
+        }
+        let worst = rel(&fast2.physical_state(), &refp.physical_state());
+        println!("{}: 200 steps of 1e-4 s: {worst:.6e}", isa.name());
+        assert!(
+            worst < 1e-8,
+            "{isa:?}: relative deviation {worst:e} (steps of 1e-4 s)"
+        );
     }
 }
 

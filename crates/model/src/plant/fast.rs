@@ -111,6 +111,10 @@ struct Modal {
     c_re: Vec<Vec<f64>>,
     c_imn: Vec<Vec<f64>>,
     feed: Option<ModalFeed>,
+    /// The modal coordinates are `q / scale` (1, or a group member's noise gain at the
+    /// nominal step, [`Modal::scale_noise_gain`]); `vinv_b`, `c_re`, `c_imn` and the feed's
+    /// `ytil` are those of the scaled coordinates, `v` and `vinv` unit-column eigenvectors.
+    scale: Vec<Complex64>,
     shape: kernel::Shape,
     /// Where its coefficients and its modal coordinates start in the propagator's packed
     /// buffers (doubles): its own, or its group's when it is lane `lane.0` of a group of
@@ -209,6 +213,7 @@ impl Modal {
             c_re: Vec::new(),
             c_imn: Vec::new(),
             feed: None,
+            scale: vec![Complex64::new(1.0, 0.0); m],
             shape,
             coef_at: 0,
             q_at: 0,
@@ -229,7 +234,7 @@ impl Modal {
         let n = self.v.nrows();
         let mut x = DVector::zeros(n);
         for (j, (re, im)) in self.modes(q).enumerate() {
-            let q = Complex64::new(re, im) + self.feed_term(j, xf);
+            let q = (Complex64::new(re, im) + self.feed_term(j, xf)) * self.scale[j];
             for i in 0..n {
                 x[i] += self.weight[j] * (self.v[(i, j)] * q).re;
             }
@@ -244,11 +249,78 @@ impl Modal {
             let z: Complex64 = (0..x.len())
                 .map(|i| self.vinv[(j, i)] * x[i])
                 .sum::<Complex64>()
+                / self.scale[j]
                 - self.feed_term(j, xf);
             let im = if self.lam[j].im == 0.0 { 0.0 } else { z.im };
             self.set_mode(q, j, z.re, im);
         }
     }
+}
+
+impl Modal {
+    /// The noise gains at the step `dt` of input `k` (`zoh(lambda, dt) (V^-1 B)_jk`; real
+    /// for real modes), if every one is finite and nonzero.
+    fn noise_gains(&self, k: usize, dt: f64) -> Option<Vec<Complex64>> {
+        let gains: Vec<Complex64> = (0..self.lam.len())
+            .map(|j| {
+                let g = zoh_factor(self.lam[j], dt) * self.vinv_b[(j, k)];
+                if self.lam[j].im == 0.0 {
+                    Complex64::new(g.re, 0.0)
+                } else {
+                    g
+                }
+            })
+            .collect();
+        gains
+            .iter()
+            .all(|g| g.is_finite() && g.norm() > 0.0)
+            .then_some(gains)
+    }
+
+    /// Rescales the modal coordinates by `scale` (`q~ = q / scale`): the input rows divided
+    /// by it, the output rows and the feeder term multiplied, so that the states, inputs
+    /// and outputs mean what they meant.
+    fn scale_noise_gain(&mut self, scale: Vec<Complex64>) {
+        for (j, &s) in scale.iter().enumerate() {
+            for i in 0..self.vinv_b.ncols() {
+                self.vinv_b[(j, i)] /= s;
+            }
+            if let Some(f) = &mut self.feed {
+                for i in 0..f.ytil.ncols() {
+                    f.ytil[(j, i)] /= s;
+                }
+            }
+            // y = Re(c q) with c = c_re - i c_imn: c~ = c s.
+            for r in 0..self.c_re.len() {
+                let c = Complex64::new(self.c_re[r][j], -self.c_imn[r][j]) * s;
+                self.c_re[r][j] = c.re;
+                self.c_imn[r][j] = -c.im;
+            }
+        }
+        self.scale = scale;
+    }
+}
+
+/// Gives the members of `g` unit noise gains at the step `dt` when all of theirs are
+/// finite and nonzero (then its step adds the noise input instead of reading its gains,
+/// a fifth of the coefficients a mode reads in the linear regime); returns whether it did.
+fn scale_noise_gains(units: &mut [Unit], g: &Group, dt: f64) -> bool {
+    let gains: Option<Vec<Vec<Complex64>>> = g
+        .members
+        .iter()
+        .zip(&g.slots)
+        .map(|(&ui, slots)| match (&units[ui].kind, slots[1]) {
+            (Kind::Modal(m), Some(k)) => m.noise_gains(k, dt),
+            _ => None,
+        })
+        .collect();
+    let Some(gains) = gains else { return false };
+    for (&ui, s) in g.members.iter().zip(gains) {
+        if let Kind::Modal(m) = &mut units[ui].kind {
+            m.scale_noise_gain(s);
+        }
+    }
+    true
 }
 
 /// An input slot no channel feeds: the pattern input kept zero after the others.
@@ -278,6 +350,8 @@ struct Group {
     /// Its width: the kernels' lanes, or their half width ([`Isa::half_lanes`]) for a group
     /// that would fill only half of them.
     lanes: usize,
+    /// Whether its members' noise gains are 1 at the nominal step ([`scale_noise_gains`]).
+    unit_noise: bool,
     coef_at: usize,
     q_at: usize,
 }
@@ -291,6 +365,7 @@ impl Group {
             modes: 0,
             nf: 0,
             lanes,
+            unit_noise: false,
             coef_at: 0,
             q_at: 0,
         }
@@ -457,6 +532,8 @@ enum TaskKind {
         nf: usize,
         lanes: usize,
         runs: [Option<usize>; kernel::LANE_IN],
+        /// Its members' noise gains are 1 at the nominal step ([`scale_noise_gains`]).
+        unit_noise: bool,
     },
 }
 
@@ -555,6 +632,7 @@ fn schedule(units: &[Unit], groups: &[Group]) -> (Vec<Task>, Vec<usize>) {
                         nf: g.nf,
                         lanes: g.lanes,
                         runs,
+                        unit_noise: g.unit_noise,
                     },
                 }
             }
@@ -884,6 +962,8 @@ pub struct FastPropagator {
     fed_from: usize,
     /// Whether the next step passes over the units after `fed_from` backwards.
     backwards: bool,
+    /// The nominal step (the one the groups' noise gains are 1 at).
+    dt: f64,
     /// The instruction set of the kernels.
     simd: Token,
     /// Whether `u_us` has feedthrough from the voltages.
@@ -1111,6 +1191,9 @@ struct GroupStep<'a> {
     chans: &'a [usize],
     /// Slots whose lanes read consecutive channels, from their first ([`TaskKind::Group`]).
     runs: [Option<usize>; kernel::LANE_IN],
+    /// Whether the noise slot's gains are 1 in this step (the nominal one of a group with
+    /// [`TaskKind::Group::unit_noise`]): added, not read.
+    unit_noise: bool,
     outs: &'a [usize],
     u_pat: &'a [f64; N_PIN + 1],
     /// Its coefficients and its state before the step (from their starts on), its new state.
@@ -1163,7 +1246,15 @@ impl Kernel for GroupStep<'_> {
             let (cols, x0) = (O::vectors(cols), O::vectors(&q0[len..]));
             kernel::lane_feeders(o, cols, x0, uf, O::vectors_mut(x));
         }
-        let y = kernel::step_lanes(o, modes, &coef[..n], &u, mask, &q0[..len], q, O::vectors(x));
+        let y = kernel::step_lanes(
+            o,
+            modes,
+            &coef[..n],
+            (&u, mask, self.unit_noise),
+            &q0[..len],
+            q,
+            O::vectors(x),
+        );
         scatter_lanes::<O>(&y, self.outs, self.y_pat);
     }
 }
@@ -1239,6 +1330,9 @@ impl FastPropagator {
         // The units' places in the packed buffers (in unit order: feeders first), a group's
         // where its first member is.
         let mut groups = lane_groups(&units, isa.lanes(), isa.half_lanes());
+        for g in &mut groups {
+            g.unit_noise = scale_noise_gains(&mut units, g, dt);
+        }
         // A dense unit is stepped on its own unless it only feeds group members (which step
         // it in their lanes) and has no outputs.
         let grouped = |k: usize| groups.iter().any(|g| g.members.contains(&k));
@@ -1341,6 +1435,7 @@ impl FastPropagator {
             dense_owners,
             fed_from,
             backwards: false,
+            dt,
             simd,
             u_us_reads_v,
             prepared: None,
@@ -1557,6 +1652,7 @@ impl FastPropagator {
                 .collect();
             let shape = kernel::Shape::new(m, vinv_b.ncols(), outputs.len(), simd.isa());
             let md = Modal {
+                scale: vec![Complex64::new(1.0, 0.0); lam.len()],
                 lam,
                 v,
                 vinv,
@@ -1808,6 +1904,8 @@ impl FastPropagator {
             fed_from: usize,
             backwards: bool,
             half: Option<HalfToken>,
+            /// Whether this is the nominal step (groups with unit noise gains add the noise).
+            nominal: bool,
         }
         impl Kernel for Run<'_> {
             /// Whether the states that reach no output stayed finite.
@@ -1875,12 +1973,14 @@ impl FastPropagator {
                             nf,
                             lanes,
                             runs,
+                            unit_noise,
                         } => {
                             let group = GroupStep {
                                 modes,
                                 nf,
                                 chans: &self.io[at..at + ni],
                                 runs,
+                                unit_noise: unit_noise && self.nominal,
                                 outs: &self.io[task.outputs.0..][..task.outputs.1],
                                 u_pat: self.u_pat,
                                 coef: &self.coef[task.coef_at..],
@@ -1908,6 +2008,7 @@ impl FastPropagator {
             fed_from: self.fed_from,
             backwards: self.backwards,
             half: self.simd.half(),
+            nominal: self.steps[k].0 == self.dt,
         });
         self.backwards = !self.backwards;
         self.dense_outputs();
@@ -2209,7 +2310,11 @@ impl FastPropagator {
             .iter()
             .map(|g| {
                 (0..kernel::LANE_IN)
-                    .filter(|&s| !active[s] || g.slots.iter().all(|k| k[s].is_none()))
+                    .filter(|&s| {
+                        !active[s]
+                            || g.slots.iter().all(|k| k[s].is_none())
+                            || (s == 1 && g.unit_noise)
+                    })
                     .count()
                     * 2
                     * g.modes
@@ -2235,10 +2340,15 @@ impl FastPropagator {
     }
 
     /// Operation count of one step with `active` inputs per unit among those it has: the
-    /// minimum floating-point operations of this formulation.
+    /// minimum floating-point operations of this formulation (a group member's unit noise
+    /// gain costs one addition per mode).
     pub fn flops_per_step(&self, with_excess: bool, with_voltage: bool) -> usize {
         let mut f = 0;
-        for u in &self.units {
+        for (ui, u) in self.units.iter().enumerate() {
+            let unit_noise = self
+                .groups
+                .iter()
+                .any(|g| g.unit_noise && g.members.contains(&ui));
             let active = u
                 .inputs
                 .iter()
@@ -2252,9 +2362,13 @@ impl FastPropagator {
                 Kind::Modal(m) => {
                     let pairs = m.lam.iter().filter(|l| l.im != 0.0).count();
                     let real = m.lam.len() - pairs;
-                    // pair: 6 (mu q), 4 per input, 4 per output; real: 1, 2, 2.
+                    // pair: 6 (mu q), 4 per input, 4 per output; real: 1, 2, 2; a unit
+                    // noise gain 1 instead of 4 or 2.
                     f += pairs * (6 + 4 * active + 4 * u.outputs.len());
                     f += real * (1 + 2 * active + 2 * u.outputs.len());
+                    if unit_noise {
+                        f -= pairs * 3 + real;
+                    }
                     if let Some(fd) = &m.feed {
                         f += 2 * fd.states.len() * u.outputs.len();
                     }
@@ -2285,6 +2399,8 @@ mod tests {
         for isa in Isa::available() {
             let p = FastPropagator::with_isa(&net, cfg.internal_dt(), isa).unwrap();
             let widths: Vec<usize> = p.groups.iter().map(|g| g.lanes).collect();
+            // Every member's noise gains are nonzero: each group steps with unit gains.
+            assert!(p.groups.iter().all(|g| g.unit_noise), "{isa:?}");
             let members: usize = p.groups.iter().map(|g| g.members.len()).sum();
             assert_eq!(members, N_TUBES, "{isa:?}");
             assert_eq!(widths.iter().sum::<usize>(), N_TUBES, "{isa:?}: {widths:?}");

@@ -676,16 +676,15 @@ fn feeders_fixed<O: Ops, const NF: usize>(
 /// Steps a group of units held in the lanes (lane `l` is unit `l`, one chunk per mode, so
 /// each lane's output sums run over its modes in order and need no sum across the lanes):
 /// the expressions of [`step_fixed`] with per-lane inputs `u` (those in `mask` active in
-/// some lane), then the feeder terms from the feeders' states in the lanes (`x`, one vector
-/// per feeder state). Returns the output rows in the lanes.
+/// some lane; with `unit_noise`, the noise slot's gains are 1 and it is added, its gains not
+/// read), then the feeder terms from the feeders' states in the lanes (`x`, one vector per
+/// feeder state). Returns the output rows in the lanes.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn step_lanes<O: Ops>(
     o: O,
     modes: usize,
     coef: &[f64],
-    u: &[O::V; LANE_IN],
-    mask: usize,
+    (u, mask, unit_noise): (&[O::V; LANE_IN], usize, bool),
     q0: &[f64],
     q: &mut [f64],
     x: &[O::V],
@@ -697,23 +696,28 @@ pub(crate) fn step_lanes<O: Ops>(
     let g = g.as_chunks::<2>().0;
     let g = [&g[..modes], &g[modes..2 * modes], &g[2 * modes..3 * modes]];
     let (q0, q) = (O::vectors(q0), O::vectors_mut(q));
-    let mut acc = match mask {
-        0 => lane_rows::<O, 0>(o, base, g, u, q0, q),
-        1 => lane_rows::<O, 1>(o, base, g, u, q0, q),
-        2 => lane_rows::<O, 2>(o, base, g, u, q0, q),
-        3 => lane_rows::<O, 3>(o, base, g, u, q0, q),
-        4 => lane_rows::<O, 4>(o, base, g, u, q0, q),
-        5 => lane_rows::<O, 5>(o, base, g, u, q0, q),
-        6 => lane_rows::<O, 6>(o, base, g, u, q0, q),
-        _ => lane_rows::<O, 7>(o, base, g, u, q0, q),
+    let mut acc = match (mask, unit_noise) {
+        (0, _) => lane_rows::<O, 0, false>(o, base, g, u, q0, q),
+        (1, _) => lane_rows::<O, 1, false>(o, base, g, u, q0, q),
+        (2, false) => lane_rows::<O, 2, false>(o, base, g, u, q0, q),
+        (2, true) => lane_rows::<O, 2, true>(o, base, g, u, q0, q),
+        (3, false) => lane_rows::<O, 3, false>(o, base, g, u, q0, q),
+        (3, true) => lane_rows::<O, 3, true>(o, base, g, u, q0, q),
+        (4, _) => lane_rows::<O, 4, false>(o, base, g, u, q0, q),
+        (5, _) => lane_rows::<O, 5, false>(o, base, g, u, q0, q),
+        (6, false) => lane_rows::<O, 6, false>(o, base, g, u, q0, q),
+        (6, true) => lane_rows::<O, 6, true>(o, base, g, u, q0, q),
+        (_, false) => lane_rows::<O, 7, false>(o, base, g, u, q0, q),
+        (_, true) => lane_rows::<O, 7, true>(o, base, g, u, q0, q),
     };
     add_feed_vectors(o, &mut acc, c, x);
     acc
 }
 
-/// The rows of [`step_lanes`] with the inputs in `MASK` active.
+/// The rows of [`step_lanes`] with the inputs in `MASK` active (with `UNIT`, the noise
+/// slot's gains are 1: its input is added to the real part).
 #[inline(always)]
-fn lane_rows<O: Ops, const MASK: usize>(
+fn lane_rows<O: Ops, const MASK: usize, const UNIT: bool>(
     o: O,
     base: &[[O::V; LANE_BASE]],
     g: [&[[O::V; 2]]; LANE_IN],
@@ -743,7 +747,11 @@ fn lane_rows<O: Ops, const MASK: usize>(
             (nr, ni) = input(g0, u[0], (nr, ni));
         }
         if MASK & 2 != 0 {
-            (nr, ni) = input(g1, u[1], (nr, ni));
+            if UNIT {
+                nr = o.add(nr, u[1]);
+            } else {
+                (nr, ni) = input(g1, u[1], (nr, ni));
+            }
         }
         if MASK & 4 != 0 {
             (nr, ni) = input(g2, u[2], (nr, ni));
@@ -1101,6 +1109,7 @@ mod lane_tests {
         modes: usize,
         coef: &'a [f64],
         u: &'a [Vec<f64>; LANE_IN],
+        unit_noise: bool,
         q0: &'a [f64],
         x: &'a [f64],
     }
@@ -1122,8 +1131,7 @@ mod lane_tests {
                 o,
                 self.modes,
                 packed(self.coef).as_slice(),
-                &u,
-                mask,
+                (&u, mask, self.unit_noise),
                 q0.as_slice(),
                 q.as_mut_slice(),
                 O::vectors(x.as_slice()),
@@ -1200,15 +1208,27 @@ mod lane_tests {
     /// outputs equal, bit for bit, the scalar expressions of that unit alone (mu q0 + g u for
     /// the slots active in some lane, the output sum over the modes in order, then the
     /// feeder terms), lanes whose input is zero take the same expressions, and the outputs of
-    /// the new state reproduce the step's.
+    /// the new state reproduce the step's. With unit noise gains, the step that adds the
+    /// noise without reading its gains gives the bits of the one that reads them.
     #[test]
     fn lane_group_steps_each_lane_as_its_own_unit() {
         for isa in Isa::available() {
             let l = isa.lanes();
             let simd = isa.token().expect("available");
-            for (m, nf) in [(1, 0), (5, 3), (39, 7)] {
+            for ((m, nf), unit_noise) in [(1, 0), (5, 3), (39, 7)]
+                .into_iter()
+                .flat_map(|s| [(s, false), (s, true)])
+            {
                 let n = lane_vectors(m, nf) * l;
-                let coef = numbers(n, 3 + m as u64);
+                let mut coef = numbers(n, 3 + m as u64);
+                if unit_noise {
+                    for j in 0..m {
+                        for lane in 0..l {
+                            coef[lane_slot(m, j, 4) * l + lane] = 1.0;
+                            coef[lane_slot(m, j, 5) * l + lane] = 0.0;
+                        }
+                    }
+                }
                 let q0 = numbers(2 * m * l, 11);
                 let x = numbers(nf * l, 13);
                 // Slot 0 zero in every lane (skipped), slot 1 all lanes, slot 2 only lane 1.
@@ -1218,6 +1238,7 @@ mod lane_tests {
                     modes: m,
                     coef: &coef,
                     u: &u,
+                    unit_noise,
                     q0: &q0,
                     x: &x,
                 });

@@ -255,21 +255,15 @@ impl Modal {
             self.set_mode(q, j, z.re, im);
         }
     }
-}
 
-impl Modal {
-    /// The noise gains at the step `dt` of input `k` (`zoh(lambda, dt) (V^-1 B)_jk`; real
-    /// for real modes), if every one is finite and nonzero.
+    /// The gains of input `k` at the step `dt` (its [`mode_coefficients`](Self::mode_coefficients)),
+    /// if every one is finite and nonzero.
     fn noise_gains(&self, k: usize, dt: f64) -> Option<Vec<Complex64>> {
-        let gains: Vec<Complex64> = (0..self.lam.len())
-            .map(|j| {
-                let g = zoh_factor(self.lam[j], dt) * self.vinv_b[(j, k)];
-                if self.lam[j].im == 0.0 {
-                    Complex64::new(g.re, 0.0)
-                } else {
-                    g
-                }
-            })
+        let (_, (g_re, g_im)) = self.mode_coefficients(dt);
+        let gains: Vec<Complex64> = g_re[k]
+            .iter()
+            .zip(&g_im[k])
+            .map(|(&re, &im)| Complex64::new(re, im))
             .collect();
         gains
             .iter()
@@ -2389,15 +2383,25 @@ impl FastPropagator {
 mod tests {
     use super::*;
 
+    /// The symmetric rig's fast propagator on every level this CPU runs.
+    fn symmetric_on_every_level() -> Vec<(Isa, FastPropagator)> {
+        let cfg = crate::plant::PlantConfig::default();
+        let net = network::build(&cfg.rig, cfg.rig.speakers.gain).unwrap();
+        Isa::available()
+            .into_iter()
+            .map(|isa| {
+                let p = FastPropagator::with_isa(&net, cfg.internal_dt(), isa).unwrap();
+                (isa, p)
+            })
+            .collect()
+    }
+
     #[test]
     fn the_twelve_tube_patterns_fill_their_groups_lanes_on_every_level() {
         // Each group is as wide as the kernels' vectors or their half width, and the
         // symmetric rig's twelve pattern units fill the lanes (8 + 4 with AVX-512, not 8 + 8:
         // padded lanes cost their coefficients' bytes in every step).
-        let cfg = crate::plant::PlantConfig::default();
-        let net = network::build(&cfg.rig, cfg.rig.speakers.gain).unwrap();
-        for isa in Isa::available() {
-            let p = FastPropagator::with_isa(&net, cfg.internal_dt(), isa).unwrap();
+        for (isa, p) in symmetric_on_every_level() {
             let widths: Vec<usize> = p.groups.iter().map(|g| g.lanes).collect();
             // Every member's noise gains are nonzero: each group steps with unit gains.
             assert!(p.groups.iter().all(|g| g.unit_noise), "{isa:?}");
@@ -2419,10 +2423,7 @@ mod tests {
         // noise and excess patterns of every group of the symmetric rig (the voltage slot
         // only where its members' speaker patterns are consecutive: members without one
         // are gathered lane by lane).
-        let cfg = crate::plant::PlantConfig::default();
-        let net = network::build(&cfg.rig, cfg.rig.speakers.gain).unwrap();
-        for isa in Isa::available() {
-            let p = FastPropagator::with_isa(&net, cfg.internal_dt(), isa).unwrap();
+        for (isa, p) in symmetric_on_every_level() {
             let mut groups = 0;
             for t in &p.tasks {
                 let TaskKind::Group { lanes, runs, .. } = t.kind else {

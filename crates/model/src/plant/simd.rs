@@ -426,15 +426,27 @@ pub mod throughput {
     }
 
     /// Sums the vectors of `data` into `C` accumulators (a read of `data` that the compiler
-    /// cannot drop); returns the vectors read.
+    /// cannot drop), forwards or backwards; returns the vectors read.
     #[inline(always)]
-    fn accumulate<O: Ops, const C: usize>(o: O, data: &Packed, acc: &mut [O::V; C]) -> usize {
+    fn accumulate<O: Ops, const C: usize>(
+        o: O,
+        data: &Packed,
+        backwards: bool,
+        acc: &mut [O::V; C],
+    ) -> usize {
         let v = O::vectors(std::hint::black_box(data).as_slice());
-        sum_into(o, v.chunks_exact(C), acc);
+        if backwards {
+            sum_into(o, v.chunks_exact(C).rev(), acc);
+        } else {
+            sum_into(o, v.chunks_exact(C), acc);
+        }
         v.len() / C * C
     }
 
-    /// Read bandwidth over a working set with `C` accumulators, GB/s.
+    /// Read bandwidth over a working set with `C` accumulators, in alternate directions as
+    /// the step's passes run (a working set a little larger than the L1 cache, read
+    /// forwards on every pass, misses on every line: each miss evicts the line read next),
+    /// GB/s.
     struct Read<'a, const C: usize>(&'a Packed, usize);
 
     impl<const C: usize> Kernel for Read<'_, C> {
@@ -445,8 +457,8 @@ pub mod throughput {
             let mut acc = [o.splat(0.0); C];
             let t = Instant::now();
             let mut vectors = 0;
-            for _ in 0..reps {
-                vectors += accumulate(o, data, &mut acc);
+            for r in 0..reps {
+                vectors += accumulate(o, data, r % 2 == 1, &mut acc);
             }
             let s: f64 = acc.iter().map(|x| o.sum(*x)).sum();
             std::hint::black_box(s);

@@ -239,6 +239,44 @@ pub fn eigen_packed(a: &DMatrix<f64>) -> Result<(Vec<Complex64>, DMatrix<f64>), 
     Ok((vals, u))
 }
 
+/// The signs `s` (each +1 or -1) with `b = S a S`, `S = diag(s)`, entry by entry within
+/// `tol` times the largest entry of `a`, if there are any. Such a pair shares its eigenvalues,
+/// and `S u` are `b`'s eigenvectors when `u` are `a`'s: the rig's cos and sin patterns of one
+/// order differ only so (their basis vectors' signs), up to rounding.
+pub fn sign_similarity(a: &DMatrix<f64>, b: &DMatrix<f64>, tol: f64) -> Option<Vec<f64>> {
+    let n = a.nrows();
+    if a.shape() != b.shape() || a.ncols() != n {
+        return None;
+    }
+    let eps = tol * a.amax();
+    // Each coupling a_ij fixes s_j from s_i; states no coupling reaches keep +1.
+    let mut s = vec![0.0; n];
+    let mut queue = Vec::new();
+    for start in 0..n {
+        if s[start] != 0.0 {
+            continue;
+        }
+        s[start] = 1.0;
+        queue.push(start);
+        while let Some(i) = queue.pop() {
+            for j in 0..n {
+                // The larger of the two couplings between i and j (either direction).
+                let (x, y) = if a[(i, j)].abs() >= a[(j, i)].abs() {
+                    (a[(i, j)], b[(i, j)])
+                } else {
+                    (a[(j, i)], b[(j, i)])
+                };
+                if s[j] == 0.0 && x.abs() > eps {
+                    s[j] = s[i] * (x * y).signum();
+                    queue.push(j);
+                }
+            }
+        }
+    }
+    let fits = (0..n).all(|j| (0..n).all(|i| (b[(i, j)] - s[i] * s[j] * a[(i, j)]).abs() <= eps));
+    fits.then_some(s)
+}
+
 /// All eigenvalues of `a` (bounded: see the module documentation).
 pub fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex64>, String> {
     if let Some(bad) = a.iter().find(|x| !x.is_finite()) {
@@ -361,6 +399,49 @@ pub fn complexify(v: &DVector<f64>) -> DVector<Complex64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sign_similarity_finds_the_signs_of_s_a_s_and_nothing_else() {
+        // Two coupled blocks (the second reached only through column entries of the first
+        // row's couplings) and an uncoupled state, entries from a fixed recurrence.
+        let n = 9;
+        let mut x = 0.3f64;
+        let mut next = || {
+            x = (x * 3.7 + 0.11).fract();
+            x - 0.5
+        };
+        let mut a = DMatrix::zeros(n, n);
+        for i in 0..n - 1 {
+            for j in 0..n - 1 {
+                if (i < 4) == (j < 4) && (i + 2 * j) % 3 != 1 {
+                    a[(i, j)] = next();
+                }
+            }
+        }
+        a[(n - 1, n - 1)] = -2.0;
+        let signs = [1.0, -1.0, -1.0, 1.0, -1.0, 1.0, -1.0, -1.0, 1.0];
+        let s = DMatrix::from_diagonal(&DVector::from_row_slice(&signs));
+        let b = &s * &a * &s;
+        let found = sign_similarity(&a, &b, 1e-13).expect("b = S a S");
+        let sf = DMatrix::from_diagonal(&DVector::from_vec(found));
+        assert_eq!(&sf * &a * &sf, b, "the signs found reproduce b exactly");
+        // A matrix of the same magnitudes that no sign similarity reaches: one entry's sign
+        // flipped on one side only (b_01 negated, b_10 kept).
+        let (i, j) = (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .find(|&(i, j)| i != j && a[(i, j)] != 0.0 && a[(j, i)] != 0.0)
+            .expect("a pair coupled both ways");
+        let mut c = b.clone();
+        c[(i, j)] = -c[(i, j)];
+        assert!(sign_similarity(&a, &c, 1e-13).is_none());
+        // One entry off by more than the tolerance.
+        let mut d = b.clone();
+        d[(2, 2)] += 1e-9;
+        assert!(sign_similarity(&a, &d, 1e-13).is_none());
+        assert!(sign_similarity(&a, &d, 1e-6).is_some());
+        // Other shapes.
+        assert!(sign_similarity(&a, &DMatrix::zeros(n - 1, n - 1), 1e-13).is_none());
+    }
 
     #[test]
     fn balancing_is_an_exact_similarity() {

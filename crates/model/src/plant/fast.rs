@@ -25,7 +25,7 @@ use super::exact::{speaker_patterns, tube_pattern_columns, Transformed};
 use super::kernel;
 use super::simd::{HalfToken, Isa, Kernel, Ops, Packed, Token};
 use crate::lti::c2d::c2d_zoh;
-use crate::lti::eig::{condition_1, eigen, eigen_packed, inverse, packed_columns};
+use crate::lti::eig::{condition_1, eigen, eigen_packed, inverse, packed_columns, sign_similarity};
 use crate::lti::sparse::{sparse_left, sparse_right};
 use crate::lti::StateSpace;
 use crate::rig::modal::{act_basis, mic_basis, tube_patterns};
@@ -855,6 +855,49 @@ impl Unit {
     }
 }
 
+/// A unit block's eigenvalues and (unscaled) packed eigenvectors, kept while the units are
+/// built.
+struct Decomposition {
+    a: DMatrix<f64>,
+    vals: Vec<Complex64>,
+    u: DMatrix<f64>,
+}
+
+/// Blocks smaller than this are decomposed without looking for a sign-similar one.
+const SHARE_MIN: usize = 16;
+
+/// Relative entry tolerance of a sign-similar block (the rig's cos / sin pattern pairs differ
+/// by about 1e-15 of their largest entry).
+const SHARE_TOL: f64 = 1e-13;
+
+/// `eigen_packed(a)`, or a decomposition already computed for a block `b` with
+/// `a = S b S` (a cos pattern's for its sin partner, [`sign_similarity`]): its eigenvalues
+/// and `S u`. Each unit's residual `A U - U Lambda` is still its own (computed from `a`).
+fn decompose(
+    a: &DMatrix<f64>,
+    known: &mut Vec<Decomposition>,
+) -> Result<(Vec<Complex64>, DMatrix<f64>), String> {
+    if a.nrows() < SHARE_MIN {
+        return eigen_packed(a);
+    }
+    for d in known.iter() {
+        if let Some(s) = sign_similarity(&d.a, a, SHARE_TOL) {
+            let mut u = d.u.clone();
+            for (i, &si) in s.iter().enumerate() {
+                u.row_mut(i).scale_mut(si);
+            }
+            return Ok((d.vals.clone(), u));
+        }
+    }
+    let (vals, u) = eigen_packed(a)?;
+    known.push(Decomposition {
+        a: a.clone(),
+        vals: vals.clone(),
+        u: u.clone(),
+    });
+    Ok((vals, u))
+}
+
 /// Replaces the isolated units by one (placed last) and renumbers the references to units.
 fn merge_isolated_units(units: Vec<Unit>, owner: &mut [(usize, usize)]) -> Vec<Unit> {
     if units.iter().filter(|u| u.is_isolated()).count() < 2 {
@@ -1461,6 +1504,7 @@ impl FastPropagator {
             .chain(specs.into_iter().map(|(r, f)| (r, f, false)))
             .collect();
         let feeder_states: Vec<Vec<usize>> = all[..n_feed].iter().map(|x| x.0.clone()).collect();
+        let mut known = Vec::new();
         for (ui, (r, fi, is_feeder)) in all.into_iter().enumerate() {
             let nr = r.len();
             let mut s = r;
@@ -1502,7 +1546,7 @@ impl FastPropagator {
                 c,
                 force_dense: is_feeder,
             };
-            units.push(Self::unit(spec, simd)?);
+            units.push(Self::unit(spec, simd, &mut known)?);
         }
         if let Some(o) = owner.iter().position(|o| o.0 == usize::MAX) {
             return Err(format!("pattern output {o} is not inside one unit"));
@@ -1511,7 +1555,7 @@ impl FastPropagator {
         Ok((units, owner))
     }
 
-    fn unit(spec: UnitSpec, simd: Token) -> Result<Unit, String> {
+    fn unit(spec: UnitSpec, simd: Token, known: &mut Vec<Decomposition>) -> Result<Unit, String> {
         let UnitSpec {
             span,
             nr,
@@ -1526,7 +1570,7 @@ impl FastPropagator {
         let arr = a.view((0, 0), (nr, nr)).into_owned();
         // Real arithmetic on the packed eigenvectors throughout: the inverse, the residual
         // and the condition number cost a quarter of their complex counterparts.
-        let (vals, mut u) = eigen_packed(&arr)?;
+        let (vals, mut u) = decompose(&arr, known)?;
         let cols = packed_columns(&vals);
         for &(j, pair) in &cols {
             let nrm = match pair {
@@ -2394,6 +2438,34 @@ mod tests {
                 (isa, p)
             })
             .collect()
+    }
+
+    #[test]
+    fn a_pattern_pairs_units_share_their_eigenvalues_with_their_own_residuals() {
+        // The cos and sin patterns of m = 1..5 have blocks equal up to the signs of their
+        // basis vectors: the sin unit reuses its partner's decomposition (sign_similarity).
+        // Five pairs: the eleven 76-state pattern units carry six distinct spectra, bit for
+        // bit, and every unit's own residual A U - U Lambda stays at rounding level.
+        let (_, p) = symmetric_on_every_level().remove(0);
+        let mut spectra: Vec<Vec<(u64, u64)>> = Vec::new();
+        let mut large = 0;
+        for u in &p.units {
+            assert!(u.residual < 1e-13, "residual {:.1e}", u.residual);
+            let Kind::Modal(m) = &u.kind else { continue };
+            if u.states.len() != 76 {
+                continue;
+            }
+            large += 1;
+            let bits: Vec<(u64, u64)> = m
+                .lam
+                .iter()
+                .map(|l| (l.re.to_bits(), l.im.to_bits()))
+                .collect();
+            if !spectra.contains(&bits) {
+                spectra.push(bits);
+            }
+        }
+        assert_eq!((large, spectra.len()), (11, 6));
     }
 
     #[test]

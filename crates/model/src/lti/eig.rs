@@ -260,13 +260,16 @@ pub fn sign_similarity(a: &DMatrix<f64>, b: &DMatrix<f64>, tol: f64) -> Option<V
         queue.push(start);
         while let Some(i) = queue.pop() {
             for j in 0..n {
+                if s[j] != 0.0 {
+                    continue;
+                }
                 // The larger of the two couplings between i and j (either direction).
                 let (x, y) = if a[(i, j)].abs() >= a[(j, i)].abs() {
                     (a[(i, j)], b[(i, j)])
                 } else {
                     (a[(j, i)], b[(j, i)])
                 };
-                if s[j] == 0.0 && x.abs() > eps {
+                if x.abs() > eps {
                     s[j] = s[i] * (x * y).signum();
                     queue.push(j);
                 }

@@ -503,11 +503,10 @@ pub mod throughput {
                 } else {
                     (&*b, &mut *a)
                 };
-                let coef = O::vectors(std::hint::black_box(self.coef).as_slice());
                 let dst = O::vectors_mut(std::hint::black_box(dst).as_mut_slice());
                 let src = O::vectors(src.as_slice());
                 if r % 2 == 0 {
-                    sum_into(o, coef.chunks_exact(C), &mut acc);
+                    accumulate(o, self.coef, false, &mut acc);
                     for (d, s) in dst.iter_mut().zip(src) {
                         *d = o.add(*s, one);
                     }
@@ -515,7 +514,7 @@ pub mod throughput {
                     for (d, s) in dst.iter_mut().zip(src).rev() {
                         *d = o.add(*s, one);
                     }
-                    sum_into(o, coef.chunks_exact(C).rev(), &mut acc);
+                    accumulate(o, self.coef, true, &mut acc);
                 }
             }
             let s: f64 = acc.iter().map(|x| o.sum(*x)).sum();

@@ -1,7 +1,7 @@
 //! Interconnection of state-space systems: series, append, and a named-signal network
 //! (like MATLAB's `connect`) that resolves algebraic loops between direct feedthroughs.
 
-use super::sparse::{sparse_left, sparse_right};
+use super::sparse::{add_left_product, left_product, sparse_right, Sparse};
 use super::ss::StateSpace;
 use nalgebra::{DMatrix, DVector};
 use std::collections::HashMap;
@@ -147,10 +147,11 @@ pub fn connect(
     let ec = sparse_right(&e, &all.c);
     let edn = &e * (&all.d * &nmat);
 
-    // P + A rounds as A + P; P's buffer is reused (the network matrices are large).
-    let mut a = sparse_left(&all.b, &k);
-    a += &all.a;
-    let b = sparse_left(&all.b, &l);
+    // A + B K into A's own buffer (the network matrices are large: no second one).
+    let b_cols = Sparse::columns(&all.b);
+    let b = left_product(&b_cols, &l);
+    let mut a = all.a;
+    add_left_product(&mut a, &b_cols, &k);
 
     let mut c = DMatrix::zeros(outputs.len(), n);
     let mut d = DMatrix::zeros(outputs.len(), external.len());

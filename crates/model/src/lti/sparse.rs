@@ -6,7 +6,7 @@
 //! does; the skipped terms are exact zeros. So these products give the dense products'
 //! bits, in time proportional to the nonzero terms and without transposed copies.
 
-use nalgebra::{ComplexField, DMatrix, Dyn, Matrix, RawStorage};
+use nalgebra::{ComplexField, DMatrix, DVector, Dyn, Matrix, RawStorage};
 
 /// The nonzeros of a matrix by column (or, [`Sparse::transposed`], by row): per line,
 /// (index, value) with the index ascending.
@@ -28,7 +28,9 @@ impl<T: ComplexField<RealField = f64>> Sparse<T> {
     pub fn columns<S: RawStorage<T, Dyn, Dyn>>(m: &Matrix<T, Dyn, Dyn, S>) -> Self {
         let (rows, cols) = m.shape();
         let mut start = Vec::with_capacity(cols + 1);
-        let mut at = Vec::new();
+        // Sized up front: grown by doubling, a network matrix's list (3 MB) is copied on
+        // the way, with page faults at every new size.
+        let mut at = Vec::with_capacity(m.iter().filter(|v| !v.is_zero()).count());
         start.push(0);
         for j in 0..cols {
             let col = m.column(j);
@@ -53,6 +55,59 @@ impl<T: ComplexField<RealField = f64>> Sparse<T> {
             start,
             at,
         }
+    }
+
+    /// A matrix of `len` rows from its columns' (row, value) lists, each ascending in the
+    /// row; exact zeros are dropped, as [`Sparse::columns`] drops them.
+    pub fn from_columns(len: usize, columns: impl IntoIterator<Item = Vec<(usize, T)>>) -> Self {
+        let mut start = vec![0];
+        let mut at = Vec::new();
+        for col in columns {
+            let mut next = 0;
+            for (i, v) in col {
+                assert!(
+                    next <= i && i < len,
+                    "row {i}: not ascending or beyond {len}"
+                );
+                next = i + 1;
+                if !v.is_zero() {
+                    at.push((i, v));
+                }
+            }
+            start.push(at.len());
+        }
+        Sparse { len, start, at }
+    }
+
+    /// Rows (of the matrix by columns).
+    pub fn nrows(&self) -> usize {
+        self.len
+    }
+
+    /// Columns (of the matrix by columns).
+    pub fn ncols(&self) -> usize {
+        self.lines()
+    }
+
+    /// The nonzeros of column `j`: (row, value), the row ascending.
+    pub fn column(&self, j: usize) -> &[(usize, T)] {
+        self.line(j)
+    }
+
+    /// The largest modulus of an entry (0 for a zero matrix).
+    pub fn amax(&self) -> f64 {
+        self.at.iter().fold(0.0, |m, (_, v)| m.max(v.clone().abs()))
+    }
+
+    /// The dense matrix.
+    pub fn to_dense(&self) -> DMatrix<T> {
+        let mut m = DMatrix::zeros(self.len, self.lines());
+        for j in 0..self.lines() {
+            for (i, v) in self.line(j) {
+                m[(*i, j)] = v.clone();
+            }
+        }
+        m
     }
 
     /// The same nonzeros by row: the transpose's columns.
@@ -158,6 +213,49 @@ fn left_column<'a, T: ComplexField<RealField = f64>>(
     }
 }
 
+impl Sparse<f64> {
+    /// `s x` (the terms of each entry in ascending column order, as the dense product).
+    pub fn mul_vector(&self, x: &DVector<f64>) -> DVector<f64> {
+        assert_eq!(self.lines(), x.len(), "s * x: dimension mismatch");
+        let mut out = DVector::zeros(self.len);
+        left_column(self, x.iter(), out.as_mut_slice());
+        out
+    }
+
+    /// `s^T x` (the terms of each entry in ascending row order).
+    pub fn tr_mul_vector(&self, x: &DVector<f64>) -> DVector<f64> {
+        assert_eq!(self.len, x.len(), "s^T * x: dimension mismatch");
+        DVector::from_iterator(
+            self.lines(),
+            (0..self.lines()).map(|j| self.line(j).iter().map(|&(i, v)| v * x[i]).sum()),
+        )
+    }
+}
+
+/// `a += s x` for a real sparse `s` and a sparse `x`, column by column through one column of
+/// scratch: the bits of `a + sparse_left(s, x)` (each entry of `s x` summed before it is
+/// added, and the sum commutes) without the second `n x n` matrix.
+pub fn add_left_product(a: &mut DMatrix<f64>, s: &Sparse<f64>, x: &DMatrix<f64>) {
+    assert_eq!(s.lines(), x.nrows(), "s * x: dimension mismatch");
+    assert_eq!(
+        (a.nrows(), a.ncols()),
+        (s.len, x.ncols()),
+        "a + s x: dimension mismatch"
+    );
+    if 3 * nonzeros(x) >= x.len() {
+        *a += left_product(s, x);
+        return;
+    }
+    let mut col = vec![0.0; s.len];
+    for j in 0..x.ncols() {
+        left_column(s, x.column(j).iter(), &mut col);
+        for (o, c) in a.column_mut(j).iter_mut().zip(col.iter_mut()) {
+            *o += *c;
+            *c = 0.0;
+        }
+    }
+}
+
 /// `x * s` for a real sparse `s` in dense storage.
 pub fn sparse_right<T, S>(x: &DMatrix<T>, s: &Matrix<f64, Dyn, Dyn, S>) -> DMatrix<T>
 where
@@ -177,24 +275,41 @@ where
 }
 
 /// `t^T a t` for a real sparse `a` and `t` (`t` by its columns and rows), a column at a time
-/// (`a t` is dense: it is never stored whole). The same bits as
-/// `sparse_left(t^T, sparse_right(a, t))`.
-pub fn congruence(a: &DMatrix<f64>, t: &Sparse<f64>, t_rows: &Sparse<f64>) -> DMatrix<f64> {
+/// (`a t` is dense: it is never stored whole), by its nonzeros (the symmetry basis makes
+/// it block-diagonal: a dense copy would be 7.6 MB of mostly zeros for the network). The
+/// same bits as `sparse_left(t^T, sparse_right(a, t))`.
+pub fn congruence(a: &DMatrix<f64>, t: &Sparse<f64>, t_rows: &Sparse<f64>) -> Sparse<f64> {
     assert_eq!(a.ncols(), t.len, "a * t: dimension mismatch");
     assert_eq!(a.nrows(), t.len, "t^T * a: dimension mismatch");
     let a_cols = Sparse::columns(a);
-    let mut out = DMatrix::zeros(t.lines(), t.lines());
+    let mut start = vec![0];
+    // The transform keeps the nonzeros about as many as `a`'s (not more: it block-diagonalises).
+    let mut nonzeros = Vec::with_capacity(a_cols.at.len());
     let mut at_j = vec![0.0; a.nrows()];
+    let mut out_j = vec![0.0; t.lines()];
     for j in 0..t.lines() {
         at_j.fill(0.0);
+        out_j.fill(0.0);
         for &(r, v) in t.line(j) {
             for (i, x) in a_cols.line(r) {
                 add_scaled(&mut at_j[*i], v, x);
             }
         }
-        left_column(t_rows, at_j.iter(), out.column_mut(j).as_mut_slice());
+        left_column(t_rows, at_j.iter(), &mut out_j);
+        nonzeros.extend(
+            out_j
+                .iter()
+                .enumerate()
+                .filter(|(_, v)| **v != 0.0)
+                .map(|(i, v)| (i, *v)),
+        );
+        start.push(nonzeros.len());
     }
-    out
+    Sparse {
+        len: t.lines(),
+        start,
+        at: nonzeros,
+    }
 }
 
 #[cfg(test)]
@@ -258,7 +373,45 @@ mod tests {
         let a = sparse_matrix(37, 37, 6);
         let ts = Sparse::columns(&t);
         let reference = dense_right(&dense_right(&a, &t).transpose(), &t).transpose();
-        assert_eq!(congruence(&a, &ts, &ts.transposed()), reference);
+        assert_eq!(congruence(&a, &ts, &ts.transposed()).to_dense(), reference);
+    }
+
+    #[test]
+    fn a_matrix_by_its_columns_multiplies_as_the_dense_one() {
+        let m = with_density(19, 11, 9, 0.2);
+        let lists: Vec<Vec<(usize, f64)>> = (0..11)
+            .map(|j| (0..19).map(|i| (i, m[(i, j)])).collect())
+            .collect();
+        let s = Sparse::from_columns(19, lists);
+        assert_eq!(s.at, Sparse::columns(&m).at, "zeros dropped, order kept");
+        assert_eq!(s.to_dense(), m);
+        assert_eq!((s.nrows(), s.ncols()), (19, 11));
+        assert_eq!(s.amax(), m.amax());
+        let x = DVector::from_fn(11, |i, _| 0.3 + i as f64 * 0.7);
+        let y = DVector::from_fn(19, |i, _| 1.1 - i as f64 * 0.3);
+        let xt = DMatrix::from_row_slice(1, 11, x.as_slice());
+        let sx = dense_right(&xt, &m.transpose());
+        assert_eq!(s.mul_vector(&x).as_slice(), sx.as_slice());
+        let tr = DVector::from_fn(11, |j, _| {
+            (0..19).fold(-0.0, |acc, i| acc + m[(i, j)] * y[i])
+        });
+        assert_eq!(s.tr_mul_vector(&y), tr);
+        // A sparse and a dense right factor: the bits of the sum with the separate product.
+        let a = sparse_matrix(19, 23, 10);
+        for x in [
+            with_density(11, 23, 11, 0.1),
+            sparse_matrix(11, 23, 12).map(|v| v + 0.5),
+        ] {
+            let mut sum = a.clone();
+            add_left_product(&mut sum, &s, &x);
+            assert_eq!(sum, &a + sparse_left(&m, &x));
+        }
+    }
+
+    #[test]
+    #[should_panic(expected = "not ascending")]
+    fn a_column_list_out_of_order_is_refused() {
+        Sparse::from_columns(3, [vec![(2, 1.0), (1, 1.0)]]);
     }
 
     #[test]

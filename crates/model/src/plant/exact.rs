@@ -32,45 +32,46 @@ pub fn speaker_patterns() -> [Azimuthal; 6] {
 
 /// The orthogonal basis change `x = T z` (before grouping into components).
 pub(crate) fn symmetry_basis(net: &Network) -> DMatrix<f64> {
+    symmetry_basis_columns(net).to_dense()
+}
+
+/// [`symmetry_basis`] by its nonzeros (a hundredth of its entries): column `off + b ne + i`
+/// of a tube element group is pattern `b` over the twelve tubes' `i`-th states, of the
+/// speakers likewise; the annulus is the identity.
+pub(crate) fn symmetry_basis_columns(net: &Network) -> Sparse<f64> {
     let n = net.ss.order();
     let o = &net.orders;
-    let mut t = DMatrix::zeros(n, n);
+    let mut cols: Vec<Vec<(usize, f64)>> = Vec::with_capacity(n);
     let tube_groups = [o.open_ends, o.mic_to_grid, o.grids, o.grid_to_annulus];
-    let pats = tube_patterns();
-    let e_tube: Vec<DVector<f64>> = pats.iter().map(|&p| mic_basis(p)).collect();
+    let e_tube: Vec<DVector<f64>> = tube_patterns().iter().map(|&p| mic_basis(p)).collect();
     let mut off = 0;
     for total in tube_groups {
         let ne = total / N_TUBES;
-        for (b, e) in e_tube.iter().enumerate() {
-            for k in 0..N_TUBES {
-                for i in 0..ne {
-                    t[(off + k * ne + i, off + b * ne + i)] = e[k];
-                }
+        for e in &e_tube {
+            for i in 0..ne {
+                cols.push((0..N_TUBES).map(|k| (off + k * ne + i, e[k])).collect());
             }
         }
         off += total;
     }
-    for i in 0..o.annulus {
-        t[(off + i, off + i)] = 1.0;
-    }
+    cols.extend((off..off + o.annulus).map(|i| vec![(i, 1.0)]));
     off += o.annulus;
     let ns = o.speakers / N_SPEAKERS;
-    for (a, &pat) in speaker_patterns().iter().enumerate() {
+    for pat in speaker_patterns() {
         let e = act_basis(pat);
-        for j in 0..N_SPEAKERS {
-            for i in 0..ns {
-                t[(off + j * ns + i, off + a * ns + i)] = e[j];
-            }
+        for i in 0..ns {
+            cols.push((0..N_SPEAKERS).map(|j| (off + j * ns + i, e[j])).collect());
         }
     }
-    t
+    assert_eq!(cols.len(), n, "the symmetry basis covers every state");
+    Sparse::from_columns(n, cols)
 }
 
 /// The network in the symmetry basis: `x = T x_T`, `A_T = T^T A T`, `B_T = T^T B`,
-/// `C_T = C T` (T orthogonal).
+/// `C_T = C T` (T orthogonal, by its columns).
 pub(crate) struct Transformed {
-    pub t: DMatrix<f64>,
-    pub at: DMatrix<f64>,
+    pub t: Sparse<f64>,
+    pub at: Sparse<f64>,
     pub bt: DMatrix<f64>,
     pub ct: DMatrix<f64>,
 }
@@ -78,14 +79,13 @@ pub(crate) struct Transformed {
 impl Transformed {
     pub fn of(net: &Network) -> Transformed {
         let ss = &net.ss;
-        let t = symmetry_basis(net);
-        let cols = Sparse::columns(&t);
+        let cols = symmetry_basis_columns(net);
         let rows = cols.transposed();
         Transformed {
             at: congruence(&ss.a, &cols, &rows),
             bt: left_product(&rows, &ss.b),
             ct: right_product(&ss.c, &cols),
-            t,
+            t: cols,
         }
     }
 }
@@ -173,6 +173,7 @@ impl Propagator {
         let ss = &net.ss;
         let n = ss.order();
         let Transformed { t, at, bt, ct } = Transformed::of(net);
+        let at = at.to_dense();
 
         // Union-find over the couplings of the transformed state matrix.
         let amax = at.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -211,7 +212,7 @@ impl Propagator {
             groups[root_group[r]].push(i);
         }
         let perm: Vec<usize> = groups.iter().flatten().copied().collect();
-        let basis = t.select_columns(&perm);
+        let basis = t.to_dense().select_columns(&perm);
         let bmax = bt.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let mut comps = Vec::new();
         let mut off = 0;

@@ -26,7 +26,7 @@ use super::kernel;
 use super::simd::{HalfToken, Isa, Kernel, Ops, Packed, Token};
 use crate::lti::c2d::c2d_zoh;
 use crate::lti::eig::{condition_1, eigen, eigen_packed, inverse, packed_columns, sign_similarity};
-use crate::lti::sparse::{sparse_left, sparse_right};
+use crate::lti::sparse::{sparse_left, sparse_right, Sparse};
 use crate::lti::StateSpace;
 use crate::rig::modal::{act_basis, mic_basis, tube_patterns};
 use crate::rig::network::{self, Network};
@@ -971,8 +971,8 @@ pub struct FastPropagator {
     y_prev: [f64; N_POUT],
     /// A unit's outputs (scratch of the step).
     y_unit: Vec<f64>,
-    /// `x_T = T^T x` (orthogonal symmetry basis).
-    basis: DMatrix<f64>,
+    /// `x_T = T^T x` (orthogonal symmetry basis, by its columns).
+    basis: Sparse<f64>,
     /// `e_sp[j][a]`.
     e_sp: [[f64; N_SPEAKERS]; N_SPEAKERS],
     /// Packed columns (each padded to whole vectors): `e_tube[k][.]` per tube `k` (physical
@@ -1150,13 +1150,30 @@ fn reachable(seed: &[usize], edges: &[Vec<usize>]) -> Vec<bool> {
 /// For each pattern output, the unit computing it and its row there.
 type Owners = [(usize, usize); N_POUT];
 
-fn unit_partition(net: &Network, at: &DMatrix<f64>) -> Result<Partition, String> {
+/// `at[s, s]` (rows and columns in the order of `s`), dense.
+fn block(at: &Sparse<f64>, s: &[usize]) -> DMatrix<f64> {
+    let mut local = vec![usize::MAX; at.nrows()];
+    for (k, &i) in s.iter().enumerate() {
+        local[i] = k;
+    }
+    let mut a = DMatrix::zeros(s.len(), s.len());
+    for (j, &sj) in s.iter().enumerate() {
+        for &(i, v) in at.column(sj) {
+            if local[i] != usize::MAX {
+                a[(local[i], j)] = v;
+            }
+        }
+    }
+    a
+}
+
+fn unit_partition(net: &Network, at: &Sparse<f64>) -> Result<Partition, String> {
     let n = at.nrows();
-    let amax = at.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let amax = at.amax();
     // Down the columns (the storage order): each row's list still ascends.
     let mut deps: Vec<Vec<usize>> = vec![Vec::new(); n];
     for j in 0..n {
-        for (i, v) in at.column(j).iter().enumerate() {
+        for &(i, v) in at.column(j) {
             if i != j && v.abs() > COUPLING_TOL * amax {
                 deps[i].push(j);
             }
@@ -1485,7 +1502,7 @@ impl FastPropagator {
     /// The units of a partition, each with its inputs and the outputs it owns (every
     /// pattern output lies inside exactly one unit), isolated ones merged into one.
     fn units(
-        at: &DMatrix<f64>,
+        at: &Sparse<f64>,
         b_pat: &DMatrix<f64>,
         c_pat: &DMatrix<f64>,
         feeders: Vec<Vec<usize>>,
@@ -1511,7 +1528,7 @@ impl FastPropagator {
             if let Some(f) = fi {
                 s.extend(&feeder_states[f]);
             }
-            let a = DMatrix::from_fn(s.len(), s.len(), |i, j| at[(s[i], s[j])]);
+            let a = block(at, &s);
             let bs = b_pat.select_rows(&s);
             let inputs: Vec<usize> = (0..N_PIN)
                 .filter(|&j| bs.column(j).iter().any(|v| v.abs() > COUPLING_TOL * bmax))
@@ -2227,7 +2244,7 @@ impl FastPropagator {
                 }
             }
         }
-        &self.basis * xt
+        self.basis.mul_vector(&xt)
     }
 
     /// Sets the state from the network's own coordinates.
@@ -2239,7 +2256,7 @@ impl FastPropagator {
                 self.basis.nrows()
             ));
         }
-        let xt = self.basis.tr_mul(x);
+        let xt = self.basis.tr_mul_vector(x);
         self.set_symmetry_state(&xt);
         Ok(())
     }

@@ -303,6 +303,28 @@ fn archive_errors_are_clear_and_the_temp_dir_goes_away() {
     assert!(!unpacked.exists(), "{} not removed", unpacked.display());
 }
 
+/// The binary is stored (every load unpacks it; inflating the plant's cost 22 ms of its
+/// start-up), byte for byte the library built; the text entries are deflated.
+#[test]
+fn the_binary_is_stored_and_the_text_deflated() {
+    use std::io::Read;
+    let mut z = zip::ZipArchive::new(std::fs::File::open(toy_fmu()).unwrap()).unwrap();
+    let mut bin = z.by_name("binaries/linux64/toy_lowpass.so").unwrap();
+    assert_eq!(bin.compression(), zip::CompressionMethod::Stored);
+    assert_eq!(bin.compressed_size(), bin.size());
+    let mut data = Vec::new();
+    bin.read_to_end(&mut data).unwrap();
+    drop(bin);
+    assert_eq!(
+        data,
+        std::fs::read(profile_dir().join("libtoy_lowpass.so")).unwrap()
+    );
+    for name in ["modelDescription.xml", "documentation/index.html"] {
+        let e = z.by_name(name).unwrap();
+        assert_eq!(e.compression(), zip::CompressionMethod::Deflated, "{name}");
+    }
+}
+
 #[test]
 fn logger_forwards_messages_with_the_resource_location() {
     let log: Arc<Mutex<Vec<LogRecord>>> = Arc::default();

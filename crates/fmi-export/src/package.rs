@@ -71,9 +71,13 @@ pub fn write_fmu(
         .map_err(io::Error::other)?;
     z.add_directory(bin.as_str(), opts)
         .map_err(io::Error::other)?;
+    // The binary is stored, not deflated: every master unpacks it at every load, and
+    // inflating the plant's 4.8 MB took about 22 ms of a 150 ms start-up (it compresses
+    // to 1.4 MB; the archive grows by that difference).
     z.start_file(
         format!("{bin}{model_identifier}.so"),
-        opts.unix_permissions(0o755),
+        opts.compression_method(CompressionMethod::Stored)
+            .unix_permissions(0o755),
     )
     .map_err(io::Error::other)?;
     z.write_all(&so)?;

@@ -6,7 +6,7 @@
 //! does; the skipped terms are exact zeros. So these products give the dense products'
 //! bits, in time proportional to the nonzero terms and without transposed copies.
 
-use nalgebra::{ComplexField, DMatrix, DVector, Dyn, Matrix, RawStorage};
+use nalgebra::{ComplexField, DMatrix, DVector, Dyn, Matrix, RawStorage, U1};
 
 /// The nonzeros of a matrix by column (or, [`Sparse::transposed`], by row): per line,
 /// (index, value) with the index ascending.
@@ -21,35 +21,63 @@ pub struct Sparse<T> {
 /// Entries scanned at a time: their nonzero mask is one vector comparison.
 const BLOCK: usize = 8;
 
+/// Bit `k` set where entry `k` of a block (at most [`BLOCK`] entries) is nonzero.
+#[inline(always)]
+fn nonzero_mask<T: ComplexField<RealField = f64>>(block: &[T]) -> u32 {
+    let mut mask = 0u32;
+    for (k, v) in block.iter().enumerate() {
+        mask |= u32::from(!v.is_zero()) << k;
+    }
+    mask
+}
+
+/// A column's blocks of [`BLOCK`] entries (a fixed length: the mask loop unrolls), each
+/// with its first row and nonzero mask, then the rest.
+fn nonzero_blocks<T: ComplexField<RealField = f64>>(
+    col: &[T],
+) -> impl Iterator<Item = (usize, u32, &[T])> {
+    let (blocks, rest) = col.as_chunks::<BLOCK>();
+    let whole = blocks
+        .iter()
+        .map(|b| (nonzero_mask(b.as_slice()), b.as_slice()));
+    whole
+        .chain(std::iter::once((nonzero_mask(rest), rest)))
+        .enumerate()
+        .map(|(b, (mask, block))| (b * BLOCK, mask, block))
+}
+
 impl<T: ComplexField<RealField = f64>> Sparse<T> {
-    /// The nonzeros of `m` by column, in one pass down its storage. A block of entries is
-    /// tested at once and only its nonzeros visited: a network matrix's zeros fall in no
-    /// pattern a per-entry branch could predict.
-    pub fn columns<S: RawStorage<T, Dyn, Dyn>>(m: &Matrix<T, Dyn, Dyn, S>) -> Self {
+    /// The nonzeros of `m` by column, in one pass down its storage after one that counts
+    /// them. A block of entries is tested at once and only its nonzeros visited: a network
+    /// matrix's zeros fall in no pattern a per-entry branch could predict.
+    pub fn columns<S: RawStorage<T, Dyn, Dyn, RStride = U1>>(m: &Matrix<T, Dyn, Dyn, S>) -> Self {
         let (rows, cols) = m.shape();
         let mut start = Vec::with_capacity(cols + 1);
         // Sized up front: grown by doubling, a network matrix's list (3 MB) is copied on
-        // the way, with page faults at every new size.
-        let mut at = Vec::with_capacity(m.iter().filter(|v| !v.is_zero()).count());
+        // the way, with page faults at every new size. Both passes read each column as a
+        // slice of fixed blocks: through nalgebra's strided iterator and indexing they took
+        // 31 instructions per entry (30 M for the network's state matrix).
+        let count = (0..cols)
+            .map(|j| {
+                let col = m.column(j);
+                let ones = nonzero_blocks(col.as_slice()).map(|(_, mask, _)| mask.count_ones());
+                ones.sum::<u32>() as usize
+            })
+            .sum();
+        let mut at = Vec::with_capacity(count);
         start.push(0);
         for j in 0..cols {
             let col = m.column(j);
-            let mut i0 = 0;
-            while i0 < rows {
-                let n = (rows - i0).min(BLOCK);
-                let mut mask = 0u32;
-                for k in 0..n {
-                    mask |= u32::from(!col[i0 + k].is_zero()) << k;
-                }
+            for (base, mut mask, block) in nonzero_blocks(col.as_slice()) {
                 while mask != 0 {
                     let k = mask.trailing_zeros() as usize;
-                    at.push((i0 + k, col[i0 + k].clone()));
+                    at.push((base + k, block[k].clone()));
                     mask &= mask - 1;
                 }
-                i0 += n;
             }
             start.push(at.len());
         }
+        debug_assert_eq!(at.len(), count);
         Sparse {
             len: rows,
             start,
@@ -146,7 +174,7 @@ impl<T: ComplexField<RealField = f64>> Sparse<T> {
 
 /// The nonzero entries of `x` (counted without a branch per entry).
 fn nonzeros<T: ComplexField<RealField = f64>>(x: &DMatrix<T>) -> usize {
-    x.iter().map(|v| usize::from(!v.is_zero())).sum()
+    x.as_slice().iter().map(|v| usize::from(!v.is_zero())).sum()
 }
 
 /// `o += v x` as `axpy` adds a scaled column (the same rounding).
@@ -249,7 +277,13 @@ pub fn add_left_product(a: &mut DMatrix<f64>, s: &Sparse<f64>, x: &DMatrix<f64>)
     let mut col = vec![0.0; s.len];
     for j in 0..x.ncols() {
         left_column(s, x.column(j).iter(), &mut col);
-        for (o, c) in a.column_mut(j).iter_mut().zip(col.iter_mut()) {
+        // As slices: nalgebra's strided iterator took 18 instructions per entry here.
+        for (o, c) in a
+            .column_mut(j)
+            .as_mut_slice()
+            .iter_mut()
+            .zip(col.iter_mut())
+        {
             *o += *c;
             *c = 0.0;
         }
@@ -260,7 +294,7 @@ pub fn add_left_product(a: &mut DMatrix<f64>, s: &Sparse<f64>, x: &DMatrix<f64>)
 pub fn sparse_right<T, S>(x: &DMatrix<T>, s: &Matrix<f64, Dyn, Dyn, S>) -> DMatrix<T>
 where
     T: ComplexField<RealField = f64>,
-    S: RawStorage<f64, Dyn, Dyn>,
+    S: RawStorage<f64, Dyn, Dyn, RStride = U1>,
 {
     right_product(x, &Sparse::columns(s))
 }
@@ -269,7 +303,7 @@ where
 pub fn sparse_left<T, S>(s: &Matrix<f64, Dyn, Dyn, S>, x: &DMatrix<T>) -> DMatrix<T>
 where
     T: ComplexField<RealField = f64>,
-    S: RawStorage<f64, Dyn, Dyn>,
+    S: RawStorage<f64, Dyn, Dyn, RStride = U1>,
 {
     left_product(&Sparse::columns(s), x)
 }
@@ -405,6 +439,36 @@ mod tests {
             let mut sum = a.clone();
             add_left_product(&mut sum, &s, &x);
             assert_eq!(sum, &a + sparse_left(&m, &x));
+        }
+    }
+
+    #[test]
+    fn columns_lists_every_nonzero_whatever_the_rows_and_the_column_stride() {
+        // Row counts below, at and around the scan's block of 8 (the tail after the whole
+        // blocks), a column of zeros, a negative zero, and a view into a taller matrix (its
+        // columns a stride apart): against an entry-by-entry scan.
+        for (rows, seed) in [(1, 11), (7, 12), (8, 13), (9, 14), (17, 15), (24, 16)] {
+            let mut m = with_density(rows, 5, seed, 0.4);
+            m.column_mut(2).fill(0.0);
+            m[(rows - 1, 4)] = -0.0;
+            let tall = DMatrix::from_fn(rows + 6, 5, |i, j| {
+                if (3..3 + rows).contains(&i) {
+                    m[(i - 3, j)]
+                } else {
+                    1.0
+                }
+            });
+            let view = tall.view((3, 0), (rows, 5));
+            let scan: Vec<(usize, f64)> = (0..5)
+                .flat_map(|j| (0..rows).map(move |i| (i, j)))
+                .filter(|&(i, j)| m[(i, j)] != 0.0)
+                .map(|(i, j)| (i, m[(i, j)]))
+                .collect();
+            for s in [Sparse::columns(&m), Sparse::columns(&view)] {
+                assert_eq!(s.at, scan, "{rows} rows");
+                assert_eq!(s.line(2), &[], "{rows} rows: the zero column");
+                assert_eq!(s.to_dense(), m);
+            }
         }
     }
 

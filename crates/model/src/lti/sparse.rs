@@ -46,6 +46,17 @@ fn nonzero_blocks<T: ComplexField<RealField = f64>>(
         .map(|(b, (mask, block))| (b * BLOCK, mask, block))
 }
 
+/// Appends the nonzeros of a dense column to `at` as (row, value), the row ascending.
+fn extend_nonzeros<T: ComplexField<RealField = f64>>(at: &mut Vec<(usize, T)>, col: &[T]) {
+    for (base, mut mask, block) in nonzero_blocks(col) {
+        while mask != 0 {
+            let k = mask.trailing_zeros() as usize;
+            at.push((base + k, block[k].clone()));
+            mask &= mask - 1;
+        }
+    }
+}
+
 impl<T: ComplexField<RealField = f64>> Sparse<T> {
     /// The nonzeros of `m` by column, in one pass down its storage after one that counts
     /// them. A block of entries is tested at once and only its nonzeros visited: a network
@@ -67,14 +78,7 @@ impl<T: ComplexField<RealField = f64>> Sparse<T> {
         let mut at = Vec::with_capacity(count);
         start.push(0);
         for j in 0..cols {
-            let col = m.column(j);
-            for (base, mut mask, block) in nonzero_blocks(col.as_slice()) {
-                while mask != 0 {
-                    let k = mask.trailing_zeros() as usize;
-                    at.push((base + k, block[k].clone()));
-                    mask &= mask - 1;
-                }
-            }
+            extend_nonzeros(&mut at, m.column(j).as_slice());
             start.push(at.len());
         }
         debug_assert_eq!(at.len(), count);
@@ -330,13 +334,7 @@ pub fn congruence(a: &DMatrix<f64>, t: &Sparse<f64>, t_rows: &Sparse<f64>) -> Sp
             }
         }
         left_column(t_rows, at_j.iter(), &mut out_j);
-        nonzeros.extend(
-            out_j
-                .iter()
-                .enumerate()
-                .filter(|(_, v)| **v != 0.0)
-                .map(|(i, v)| (i, *v)),
-        );
+        extend_nonzeros(&mut nonzeros, &out_j);
         start.push(nonzeros.len());
     }
     Sparse {

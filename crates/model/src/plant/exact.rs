@@ -173,10 +173,10 @@ impl Propagator {
         let ss = &net.ss;
         let n = ss.order();
         let Transformed { t, at, bt, ct } = Transformed::of(net);
+        let amax = at.amax();
         let at = at.to_dense();
 
         // Union-find over the couplings of the transformed state matrix.
-        let amax = at.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let mut parent: Vec<usize> = (0..n).collect();
         fn find(p: &mut [usize], i: usize) -> usize {
             let mut r = i;

@@ -242,6 +242,19 @@ fn stepping_is_independent_of_the_communication_grid() {
         }
     }
     assert_eq!(a.p_mic().map(f64::to_bits), b.p_mic().map(f64::to_bits));
+    // Alternating step lengths (the plant keeps the split of the last one): the same
+    // internal steps as steps of H, bit for bit.
+    let mut d = Plant::new(PlantConfig::default()).unwrap();
+    let mut e = Plant::new(PlantConfig::default()).unwrap();
+    for k in 0..200 {
+        let n = [1, 3, 2][k % 3];
+        d.step(&[0.2; 6], n as f64 * H).unwrap();
+        for _ in 0..n {
+            e.step(&[0.2; 6], H).unwrap();
+        }
+    }
+    assert_eq!(d.time().to_bits(), e.time().to_bits());
+    assert_eq!(d.p_mic().map(f64::to_bits), e.p_mic().map(f64::to_bits));
     // A step that is not a multiple of the internal step is accepted and stays close.
     let mut c = Plant::new(PlantConfig::default()).unwrap();
     let h = 1e-4;

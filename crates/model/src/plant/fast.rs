@@ -520,12 +520,14 @@ enum TaskKind {
     /// a member has none), then with feeders (`nf > 0`) the lanes' feeder inputs; its
     /// outputs `LANE_OUT` x lanes ([`NO_OUTPUT`] in a lane without a member). `runs[s]`:
     /// the first channel of slot `s` where its lanes read consecutive channels (the noise
-    /// and excess patterns of full groups), which the step copies as one vector.
+    /// and excess patterns of full groups), which the step copies as one vector;
+    /// `out_runs[r]` the same for output row `r` (the pattern outputs of full groups).
     Group {
         modes: usize,
         nf: usize,
         lanes: usize,
         runs: [Option<usize>; kernel::LANE_IN],
+        out_runs: [Option<usize>; kernel::LANE_OUT],
         /// Its members' noise gains are 1 at the nominal step ([`scale_noise_gains`]).
         unit_noise: bool,
     },
@@ -561,6 +563,14 @@ fn unit_io(io: &mut Vec<usize>, u: &Unit) -> ((usize, usize), (usize, usize)) {
     let outputs = (io.len(), u.outputs.len());
     io.extend(&u.outputs);
     (inputs, outputs)
+}
+
+/// The first of `chans` if they are consecutive channels below `end` (a run the step copies
+/// as one vector).
+fn run_from(chans: &[usize], end: usize) -> Option<usize> {
+    let c0 = chans[0];
+    let run = chans.iter().enumerate().all(|(l, &c)| c == c0 + l);
+    (run && c0 + chans.len() <= end).then_some(c0)
 }
 
 /// The units' tasks and their input and output channels (laid out already; a group's task
@@ -605,10 +615,7 @@ fn schedule(units: &[Unit], groups: &[Group]) -> (Vec<Task>, Vec<usize>) {
                 }
                 let inputs = (at, io.len() - at);
                 let runs = std::array::from_fn(|s| {
-                    let chans = &io[at + s * g.lanes..][..g.lanes];
-                    let c0 = chans[0];
-                    let run = chans.iter().enumerate().all(|(l, &c)| c == c0 + l);
-                    (run && c0 + g.lanes <= N_PIN + 1).then_some(c0)
+                    run_from(&io[at + s * g.lanes..][..g.lanes], N_PIN + 1)
                 });
                 let at = io.len();
                 for r in 0..kernel::LANE_OUT {
@@ -616,6 +623,8 @@ fn schedule(units: &[Unit], groups: &[Group]) -> (Vec<Task>, Vec<usize>) {
                     pad(&mut io, g, NO_OUTPUT);
                 }
                 let outputs = (at, kernel::LANE_OUT * g.lanes);
+                let out_runs =
+                    std::array::from_fn(|r| run_from(&io[at + r * g.lanes..][..g.lanes], N_POUT));
                 Task {
                     inputs,
                     outputs,
@@ -626,6 +635,7 @@ fn schedule(units: &[Unit], groups: &[Group]) -> (Vec<Task>, Vec<usize>) {
                         nf: g.nf,
                         lanes: g.lanes,
                         runs,
+                        out_runs,
                         unit_noise: g.unit_noise,
                     },
                 }
@@ -1248,7 +1258,7 @@ struct GroupStep<'a> {
     /// Whether the noise slot's gains are 1 in this step (the nominal one of a group with
     /// [`TaskKind::Group::unit_noise`]): added, not read.
     unit_noise: bool,
-    outs: &'a [usize],
+    outs: LaneOutputs<'a>,
     u_pat: &'a [f64; N_PIN + 1],
     /// Its coefficients and its state before the step (from their starts on), its new state.
     coef: &'a [f64],
@@ -1313,14 +1323,38 @@ impl Kernel for GroupStep<'_> {
     }
 }
 
+/// A group's output channels (`LANE_OUT` x lanes) and the rows that are runs
+/// ([`TaskKind::Group`]'s `out_runs`).
+#[derive(Clone, Copy)]
+struct LaneOutputs<'a> {
+    chans: &'a [usize],
+    /// By reference: read only after the group's rows (by value, it took registers from
+    /// the rows' loop, which then reloaded a pointer from the stack in every row).
+    runs: &'a [Option<usize>; kernel::LANE_OUT],
+}
+
 /// A group's output rows in the lanes into the pattern outputs (a lane without a member has
-/// none).
+/// none). A row whose lanes go to consecutive outputs is stored as one vector: lane by lane,
+/// with a check of the channel and of its bound, the stores took a third as many
+/// instructions as the group's rows.
 #[inline(always)]
-fn scatter_lanes<O: Ops>(y: &[O::V; kernel::LANE_OUT], outs: &[usize], y_pat: &mut [f64; N_POUT]) {
-    for (y, outs) in y.iter().zip(outs.chunks_exact(O::LANES)) {
-        for (&v, &c) in O::lanes(y).iter().zip(outs) {
-            if c != NO_OUTPUT {
-                y_pat[c] = v;
+fn scatter_lanes<O: Ops>(
+    y: &[O::V; kernel::LANE_OUT],
+    outs: LaneOutputs,
+    y_pat: &mut [f64; N_POUT],
+) {
+    // An index loop over the constant `LANE_OUT` (it unrolls; a zip of the rows, channels
+    // and runs was kept as an iterator in memory).
+    for r in 0..kernel::LANE_OUT {
+        let y = O::lanes(&y[r]);
+        match outs.runs[r] {
+            Some(c0) => y_pat[c0..c0 + O::LANES].copy_from_slice(y),
+            None => {
+                for (&v, &c) in y.iter().zip(&outs.chans[r * O::LANES..][..O::LANES]) {
+                    if c != NO_OUTPUT {
+                        y_pat[c] = v;
+                    }
+                }
             }
         }
     }
@@ -1341,7 +1375,7 @@ fn at_width<O: Ops, K: Kernel<Output = ()>>(o: O, lanes: usize, half: Option<Hal
 struct GroupOutputs<'a> {
     modes: usize,
     nf: usize,
-    outs: &'a [usize],
+    outs: LaneOutputs<'a>,
     coef: &'a [f64],
     q: &'a [f64],
     y_pat: &'a mut [f64; N_POUT],
@@ -2028,6 +2062,7 @@ impl FastPropagator {
                             nf,
                             lanes,
                             runs,
+                            ref out_runs,
                             unit_noise,
                         } => {
                             let group = GroupStep {
@@ -2036,7 +2071,10 @@ impl FastPropagator {
                                 chans: &self.io[at..at + ni],
                                 runs,
                                 unit_noise: unit_noise && self.nominal,
-                                outs: &self.io[task.outputs.0..][..task.outputs.1],
+                                outs: LaneOutputs {
+                                    chans: &self.io[task.outputs.0..][..task.outputs.1],
+                                    runs: out_runs,
+                                },
                                 u_pat: self.u_pat,
                                 coef: &self.coef[task.coef_at..],
                                 q0: &self.q0[task.q_at..],
@@ -2130,12 +2168,19 @@ impl FastPropagator {
                             }
                         }
                         TaskKind::Group {
-                            modes, nf, lanes, ..
+                            modes,
+                            nf,
+                            lanes,
+                            ref out_runs,
+                            ..
                         } => {
                             let group = GroupOutputs {
                                 modes,
                                 nf,
-                                outs: &self.io[at..at + no],
+                                outs: LaneOutputs {
+                                    chans: &self.io[at..at + no],
+                                    runs: out_runs,
+                                },
                                 coef: &self.coef[task.coef_at..],
                                 q,
                                 y_pat: self.y_pat,
@@ -2507,7 +2552,7 @@ mod tests {
     }
 
     #[test]
-    fn a_slot_copied_as_one_vector_reads_its_lanes_own_channels() {
+    fn a_slot_or_output_row_copied_as_one_vector_has_its_lanes_own_channels() {
         // The step copies a slot whose lanes read consecutive channels in one piece: the
         // noise and excess patterns of every group of the symmetric rig (the voltage slot
         // only where its members' speaker patterns are consecutive: members without one
@@ -2515,7 +2560,13 @@ mod tests {
         for (isa, p) in symmetric_on_every_level() {
             let mut groups = 0;
             for t in &p.tasks {
-                let TaskKind::Group { lanes, runs, .. } = t.kind else {
+                let TaskKind::Group {
+                    lanes,
+                    runs,
+                    out_runs,
+                    ..
+                } = t.kind
+                else {
                     continue;
                 };
                 groups += 1;
@@ -2526,6 +2577,12 @@ mod tests {
                     }
                 }
                 assert!(runs[1].is_some() && runs[2].is_some(), "{isa:?}: {runs:?}");
+                // The output rows likewise: every row of the rig's groups is a run.
+                let outs = &p.io[t.outputs.0..][..t.outputs.1];
+                for (r, chans) in outs.chunks_exact(lanes).enumerate() {
+                    let c0 = out_runs[r].unwrap_or_else(|| panic!("{isa:?}: {outs:?}"));
+                    assert_eq!(chans, &(c0..c0 + lanes).collect::<Vec<_>>()[..]);
+                }
             }
             assert_eq!(groups, p.groups.len());
         }

@@ -415,9 +415,16 @@ fn add_feed<O: Ops>(o: O, acc: &mut [O::V], c: &[f64], x: &[f64]) {
 #[inline(always)]
 fn add_feed_vectors<O: Ops>(o: O, acc: &mut [O::V], c: &[O::V], x: &[O::V]) {
     let nx = x.len();
+    if nx == 0 {
+        return;
+    }
+    // Each row by its own slice of the feeder's length: indexed as `c[r * nx + j]`, the
+    // loop kept two bounds checks per multiply-add. The same sums in the same order (row
+    // by row, each row's sum zipped with the state, made the group's rows spill).
+    let rows = &c[..acc.len() * nx];
     for (j, &xj) in x.iter().enumerate() {
-        for (r, a) in acc.iter_mut().enumerate() {
-            *a = o.mul_add(c[r * nx + j], xj, *a);
+        for (a, row) in acc.iter_mut().zip(rows.chunks_exact(nx)) {
+            *a = o.mul_add(row[j], xj, *a);
         }
     }
 }

@@ -66,6 +66,39 @@ pub struct Plant {
     /// What a failed step restores (buffers reused from step to step; `None` only while a
     /// step runs, or before the first).
     rollback: Option<Box<Rollback>>,
+    /// The split of the last communication step (kept: `f64::round` and `floor` are calls
+    /// into libm on the x86-64 baseline, which has no SSE4.1 rounding instruction).
+    split: Option<StepSplit>,
+}
+
+/// A communication step `h` cut into `whole` internal steps of `dt`, then a `remainder`
+/// computed from `h` (not from absolute times) so that a fixed communication step reuses
+/// one discretisation.
+#[derive(Clone, Copy, Debug)]
+struct StepSplit {
+    h: f64,
+    dt: f64,
+    whole: f64,
+    remainder: f64,
+    with_remainder: bool,
+}
+
+impl StepSplit {
+    fn of(h: f64, dt: f64) -> StepSplit {
+        let ratio = h / dt;
+        let mut whole = ratio.round();
+        if (ratio - whole).abs() > STEP_TOL * ratio.max(1.0) {
+            whole = ratio.floor();
+        }
+        let remainder = h - whole * dt;
+        StepSplit {
+            h,
+            dt,
+            whole,
+            remainder,
+            with_remainder: whole * dt < h && remainder > STEP_TOL * dt,
+        }
+    }
 }
 
 /// The plant before the current step.
@@ -118,6 +151,7 @@ impl Plant {
         let noise = Noise::new(cfg.noise_seed, cfg.noise_rms, N_TUBES);
         let mut plant = Plant {
             rollback: None,
+            split: None,
             noise,
             engine,
             time: 0.0,
@@ -268,15 +302,16 @@ impl Plant {
             return Err(format!("v_act[{}] = {} is not finite", j + 1, v_act[j]));
         }
         let dt = self.cfg.internal_dt();
-        // Whole internal steps, then a remainder computed from h (not from absolute times) so
-        // that a fixed communication step reuses one discretisation.
-        let ratio = h / dt;
-        let mut whole = ratio.round();
-        if (ratio - whole).abs() > STEP_TOL * ratio.max(1.0) {
-            whole = ratio.floor();
-        }
-        let remainder = h - whole * dt;
-        let with_remainder = whole * dt < h && remainder > STEP_TOL * dt;
+        let split = match self.split {
+            Some(s) if s.h.to_bits() == h.to_bits() && s.dt.to_bits() == dt.to_bits() => s,
+            _ => *self.split.insert(StepSplit::of(h, dt)),
+        };
+        let StepSplit {
+            whole,
+            remainder,
+            with_remainder,
+            ..
+        } = split;
         let internal = whole as u64 + u64::from(with_remainder);
 
         let undo_in_place = internal == 1 && matches!(self.engine, Engine::Fast(_));
@@ -369,7 +404,9 @@ impl Plant {
     /// Noise sample and dead-zone excess for the interval starting at `t`. The noise is a
     /// function of absolute time (sample `floor(t / noise_dt)`), whatever the stepping.
     fn prepare_inputs(&mut self, t: f64) {
-        let k = (t / self.cfg.noise_dt + 1e-6).floor().max(0.0) as u64;
+        // `as u64` truncates, which is the floor of a value clamped at zero (and NaN gives
+        // 0, as floor and max did), without the libm call of `f64::floor`.
+        let k = (t / self.cfg.noise_dt + 1e-6).max(0.0) as u64;
         self.noise.advance_to(k);
         let s = self.cfg.u_sat;
         match &mut self.engine {

@@ -1121,13 +1121,13 @@ fn pattern_matrices(
 
 /// The direct feedthrough of `p` and of `u_us`: per output kind, `(tube, input, gain)` in
 /// the order of the tubes (one flat list each: nested lists cost a pointer chase per output
-/// in the step).
+/// in the step), or one gain per tube when that is its shape ([`DirectFeed`]).
 fn feedthrough(
     ss: &StateSpace,
     in_idx: &[usize; N_PIN],
     out_idx: &[usize; N_POUT],
 ) -> Result<Feedthrough, String> {
-    let mut feed: Feedthrough = [Vec::new(), Vec::new()];
+    let mut feed = [Vec::new(), Vec::new()];
     for (o, &oi) in out_idx.iter().enumerate() {
         let (kind, tube) = (o / N_TUBES, o % N_TUBES);
         for (i, &ii) in in_idx.iter().enumerate() {
@@ -1140,11 +1140,74 @@ fn feedthrough(
             }
         }
     }
-    Ok(feed)
+    Ok(feed.map(DirectFeed::from_list))
 }
 
-/// [`feedthrough`]: `[p, u_us]`, each `(tube, physical input, gain)`.
-type Feedthrough = [Vec<(usize, usize, f64)>; 2];
+/// [`feedthrough`]: `[p, u_us]`.
+type Feedthrough = [DirectFeed; 2];
+
+/// One output kind's direct feedthrough `y_k += sum_i D_ki u_i`.
+#[derive(Clone, Debug, PartialEq)]
+enum DirectFeed {
+    /// Tube `k` from input `base + k` alone, for every tube (the symmetric rig: the noise,
+    /// 4e-14 into `p`, -1e-16 into `u_us`): element-wise over whole arrays, which
+    /// vectorises (as a list, 24 scalar multiply-adds with two bounds checks each took 216
+    /// instructions per step).
+    Diagonal { base: usize, gain: [f64; N_TUBES] },
+    /// Any other pattern: `(tube, input, gain)` in tube order.
+    List(Vec<(usize, usize, f64)>),
+}
+
+impl DirectFeed {
+    fn from_list(list: Vec<(usize, usize, f64)>) -> DirectFeed {
+        let base = list.first().map_or(0, |&(_, i, _)| i);
+        let diagonal = list.len() == N_TUBES
+            && base + N_TUBES <= N_PIN
+            && list
+                .iter()
+                .enumerate()
+                .all(|(k, &(t, i, _))| t == k && i == base + k);
+        if diagonal {
+            DirectFeed::Diagonal {
+                base,
+                gain: std::array::from_fn(|k| list[k].2),
+            }
+        } else {
+            DirectFeed::List(list)
+        }
+    }
+
+    /// Whether some output reads one of the `inputs`.
+    fn reads(&self, inputs: std::ops::Range<usize>) -> bool {
+        match self {
+            DirectFeed::Diagonal { base, .. } => {
+                inputs.start < base + N_TUBES && *base < inputs.end
+            }
+            DirectFeed::List(l) => l.iter().any(|&(_, i, _)| inputs.contains(&i)),
+        }
+    }
+
+    /// Adds the feedthrough of the physical inputs `u` to `y` (each output's terms in input
+    /// order, as products then sums: the same bits in either shape).
+    #[inline(always)]
+    fn add_to(&self, u: &[f64; N_PIN], y: &mut [f64; N_TUBES]) {
+        match self {
+            DirectFeed::Diagonal { base, gain } => {
+                let u = u[*base..]
+                    .first_chunk::<N_TUBES>()
+                    .expect("checked at construction");
+                for k in 0..N_TUBES {
+                    y[k] += gain[k] * u[k];
+                }
+            }
+            DirectFeed::List(l) => {
+                for &(k, i, v) in l {
+                    y[k] += v * u[i];
+                }
+            }
+        }
+    }
+}
 
 /// The partition of the states into units: the feeders (state sets that drive units but do
 /// not depend on them: the speaker-pattern states) and, per unit, its own states with the
@@ -1507,7 +1570,7 @@ impl FastPropagator {
             .iter()
             .rposition(|t| matches!(t.kind, TaskKind::Dense { .. }))
             .map_or(0, |t| t + 1);
-        let u_us_reads_v = feed[1].iter().any(|&(_, i, _)| (PIN_V..PIN_N).contains(&i));
+        let u_us_reads_v = feed[1].reads(PIN_V..PIN_N);
         let dense_owners = (0..units.len())
             .filter(|&i| matches!(units[i].kind, Kind::Dense(_)) && !units[i].outputs.is_empty())
             .collect();
@@ -1861,10 +1924,8 @@ impl FastPropagator {
         let rows = self.pat_cols.len() / N_TUBES;
         let yb = &self.y_pat[base..base + N_TUBES];
         kernel::combine_with(o, self.pat_cols.as_slice(), yb, &[], &mut acc.0[..rows]);
-        for &(k, i, v) in &self.feed[usize::from(base == POUT_U)] {
-            acc.0[k] += v * self.u_phys[i];
-        }
         y.copy_from_slice(&acc.0[..N_TUBES]);
+        self.feed[usize::from(base == POUT_U)].add_to(&self.u_phys, y);
     }
 
     /// Sets the noise, computes `u_us` (with zero excess) and sets the dead-zone excess.
@@ -1915,6 +1976,12 @@ impl FastPropagator {
             u_sat: key.1,
             u_us: *u_us,
         });
+    }
+
+    /// Whether the inputs [`prepare`](Self::prepare) set still hold (nothing they depend
+    /// on changed since).
+    pub fn is_prepared(&self) -> bool {
+        self.prepared.is_some()
     }
 
     /// Microphone pressures with the current inputs.
@@ -2589,6 +2656,47 @@ mod tests {
                 }
             }
             assert_eq!(groups, p.groups.len());
+        }
+    }
+
+    /// A feedthrough with one input per tube in a block is applied element-wise, with the
+    /// bits of the list it came from; any other list stays a list.
+    #[test]
+    fn a_diagonal_feedthrough_adds_what_its_list_adds() {
+        let gains: Vec<f64> = (0..N_TUBES).map(|k| 0.1 + 0.37 * k as f64).collect();
+        let list: Vec<_> = (0..N_TUBES).map(|k| (k, PIN_N + k, gains[k])).collect();
+        let diag = DirectFeed::from_list(list.clone());
+        assert!(matches!(diag, DirectFeed::Diagonal { base: PIN_N, .. }));
+        let u: [f64; N_PIN] = std::array::from_fn(|i| (i as f64 * 0.77).sin() * 1e-3);
+        let y0: [f64; N_TUBES] = std::array::from_fn(|k| (k as f64).cos());
+        let (mut a, mut b) = (y0, y0);
+        diag.add_to(&u, &mut a);
+        DirectFeed::List(list.clone()).add_to(&u, &mut b);
+        for k in 0..N_TUBES {
+            // Against the plain sum, by value (not only against the list's code path).
+            assert_eq!(a[k].to_bits(), (y0[k] + gains[k] * u[PIN_N + k]).to_bits());
+        }
+        assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits));
+        assert!(diag.reads(PIN_N + 11..PIN_N + 12) && !diag.reads(PIN_V..PIN_N));
+        // Tubes out of order, a missing tube, a second input of one tube: lists.
+        let mut swapped = list.clone();
+        swapped.swap(3, 4);
+        let mut short = list.clone();
+        short.pop();
+        let mut crossed = list.clone();
+        crossed[5].1 = PIN_D + 5;
+        for l in [swapped, short, crossed] {
+            assert!(matches!(DirectFeed::from_list(l), DirectFeed::List(_)));
+        }
+        // The symmetric rig's are diagonal (its noise feedthrough), and read no voltage.
+        for (isa, p) in symmetric_on_every_level() {
+            for f in &p.feed {
+                assert!(
+                    matches!(f, DirectFeed::Diagonal { base: PIN_N, .. }),
+                    "{isa:?}"
+                );
+                assert!(!f.reads(PIN_V..PIN_N));
+            }
         }
     }
 }

@@ -389,9 +389,17 @@ impl Plant {
         }
     }
 
-    /// One internal step; returns whether the state stayed finite.
+    /// One internal step from `t`; returns whether the state stayed finite.
     fn internal_step(&mut self, t: f64, dt: f64) -> bool {
-        self.prepare_inputs(t);
+        // The fast propagator keeps the inputs it prepared until what they depend on changes
+        // (its state: every internal step; voltages that reach u_us). So they are still set
+        // only at a communication step's start, from the end of the last call or a restore,
+        // for `self.time` (the noise changes only where its inputs are prepared). Preparing
+        // them again there found them cached, at about 100 instructions per step.
+        let ready = matches!(&self.engine, Engine::Fast(f) if f.is_prepared());
+        if !ready {
+            self.prepare_inputs(t);
+        }
         match &mut self.engine {
             Engine::Reference(r) => {
                 r.prop.step(&mut r.z, &r.u, dt);

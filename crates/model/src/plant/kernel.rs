@@ -35,9 +35,9 @@
 //! dense units' step `Phi x + Gamma u` and the pattern transforms), element-wise in the
 //! lanes, so each element is summed column by column in a fixed order.
 
-use super::simd::{Isa, Ops, Packed};
 #[cfg(test)]
-use super::simd::{Kernel, Token};
+use super::simd::Token;
+use super::simd::{Isa, Kernel, Ops, Packed};
 
 /// Most inputs and outputs of a block with a specialised loop (the rig's units have up to 3
 /// and 2); other shapes take the generic loop, which computes the same expressions.
@@ -460,19 +460,23 @@ pub(crate) fn step_with<O: Ops>(
             uv[i] = o.splat(ui);
         }
     }
-    let (coef, q0, q) = (O::vectors(coef), O::vectors(q0), O::vectors_mut(q));
     // A loop per set of active inputs for the rig's shapes (up to 3 inputs, 2 outputs; no
     // inputs or outputs): every coefficient's place in a chunk is then a constant (no
     // bounds checks, immediate offsets), which halves the instructions of a chunk. (All
     // shapes up to 3 x 2 would make the propagator's pass too large to inline well.)
+    // Other shapes take the generic loop in a call of its own ([`Ops::run_apart`]): inlined,
+    // its stack arrays and the gather addresses of its output sums, which the compiler
+    // computes once before the task loop, cost every step of the symmetric rig (which has
+    // no such unit) a 6.9 kB frame and 21 vector stores, 5.8 % of its time (AVX-512).
     macro_rules! fixed {
         ($(($ni:literal, $no:literal, $s:literal, $m:literal)),*) => {
             match (shape.inputs, shape.outputs, mask) {
                 $(($ni, $no, $m) => {
                     let out: &mut [f64; $no] = y.try_into().expect("length matched");
+                    let (coef, q0, q) = (O::vectors(coef), O::vectors(q0), O::vectors_mut(q));
                     step_fixed::<O, $ni, $no, $s, $m>(o, coef, &uv, q0, q, feed, out)
                 })*
-                _ => step_generic(o, shape, coef, u, q0, q, feed, y),
+                _ => o.run_apart(Generic { shape, coef, u, q0, q, feed, y }),
             }
         };
     }
@@ -805,6 +809,30 @@ const MAX_GENERIC_OUT: usize = 32;
 /// Most inputs of the generic loop (the rig's general asymmetry: 6 voltage patterns and 12
 /// noise and 12 excess patterns).
 pub(crate) const MAX_GENERIC_IN: usize = 32;
+
+/// [`step_generic`]'s arguments, for its own call ([`Ops::run_apart`]).
+struct Generic<'a> {
+    shape: Shape,
+    coef: &'a [f64],
+    u: &'a [f64],
+    q0: &'a [f64],
+    q: &'a mut [f64],
+    feed: Option<Feed<'a>>,
+    y: &'a mut [f64],
+}
+
+impl Kernel for Generic<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run<O: Ops>(self, o: O) {
+        let (coef, q0, q) = (
+            O::vectors(self.coef),
+            O::vectors(self.q0),
+            O::vectors_mut(self.q),
+        );
+        step_generic(o, self.shape, coef, self.u, q0, q, self.feed, self.y)
+    }
+}
 
 /// Any number of inputs (up to [`MAX_GENERIC_IN`]) and outputs: the same expressions, in
 /// loops of run-time length.

@@ -232,6 +232,10 @@ pub(crate) trait Ops: Copy {
     /// wider levels fold the upper half onto the lower one until one lane is left
     /// ([`fold_halves`]; in registers, no shuffles through memory).
     fn sum(self, v: Self::V) -> f64;
+
+    /// Runs `k` at this level in a call of its own, not inlined into the caller (for paths
+    /// a hot caller rarely or never takes, whose code would otherwise weigh on its frame).
+    fn run_apart<K: Kernel>(self, k: K) -> K::Output;
 }
 
 /// `a0 + a2, a1 + a3`, then their sum (4 lanes); 8 lanes: `a_i + a_(i+4)` first.
@@ -295,6 +299,10 @@ impl Ops for Sse2 {
         let a = v.as_array();
         (a[0] + a[1]) + (a[2] + a[3])
     }
+    #[inline(never)]
+    fn run_apart<K: Kernel>(self, k: K) -> K::Output {
+        k.run(self)
+    }
 }
 
 /// A pulp level (AVX2 + FMA or AVX-512), inside its target-feature context.
@@ -347,6 +355,12 @@ impl<S: pulp::Simd> Ops for Pulp<S> {
     #[inline(always)]
     fn sum(self, v: Self::V) -> f64 {
         fold_halves(Self::lanes(&v))
+    }
+    /// Enters the level's target-feature context anew, from a function without it (so
+    /// the caller cannot inline it).
+    #[inline(never)]
+    fn run_apart<K: Kernel>(self, k: K) -> K::Output {
+        pulp::Simd::vectorize(self.0, Fma(k))
     }
 }
 

@@ -301,12 +301,14 @@ impl Plant {
         if let Some(j) = v_act.iter().position(|v| !v.is_finite()) {
             return Err(format!("v_act[{}] = {} is not finite", j + 1, v_act[j]));
         }
-        let dt = self.cfg.internal_dt();
+        // The internal step is fixed with the configuration (a division per step, kept with
+        // the split: on its path to everything else, it showed in the step's profile).
         let split = match self.split {
-            Some(s) if s.h.to_bits() == h.to_bits() && s.dt.to_bits() == dt.to_bits() => s,
-            _ => *self.split.insert(StepSplit::of(h, dt)),
+            Some(s) if s.h.to_bits() == h.to_bits() => s,
+            _ => *self.split.insert(StepSplit::of(h, self.cfg.internal_dt())),
         };
         let StepSplit {
+            dt,
             whole,
             remainder,
             with_remainder,

@@ -231,27 +231,19 @@ pub fn step(
     feed: Option<Feed>,
     y: &mut [f64],
 ) {
-    struct Run<'a> {
-        shape: Shape,
-        coef: &'a [f64],
-        u: &'a [f64],
-        q0: &'a [f64],
-        q: &'a mut [f64],
-        feed: Option<Feed<'a>>,
-        y: &'a mut [f64],
-    }
-    impl Kernel for Run<'_> {
+    /// [`step_with`]'s dispatch on the arguments.
+    struct Dispatch<'a>(BlockStep<'a>);
+    impl Kernel for Dispatch<'_> {
         type Output = ();
         #[inline(always)]
         fn run<O: Ops>(self, o: O) {
-            step_with(
-                o, self.shape, self.coef, self.u, self.q0, self.q, self.feed, self.y,
-            )
+            let a = self.0;
+            step_with(o, a.shape, a.coef, a.u, a.q0, a.q, a.feed, a.y)
         }
     }
     check(simd, shape, coef, q0);
     assert_eq!(q.len(), shape.state_len());
-    simd.run(Run {
+    simd.run(Dispatch(BlockStep {
         shape,
         coef: coef.as_slice(),
         u,
@@ -259,7 +251,7 @@ pub fn step(
         q: q.as_mut_slice(),
         feed,
         y,
-    })
+    }))
 }
 
 /// `out = sum_j w_j col_j` over the packed columns `cols` (each `out.len()` long, a whole
@@ -476,7 +468,7 @@ pub(crate) fn step_with<O: Ops>(
                     let (coef, q0, q) = (O::vectors(coef), O::vectors(q0), O::vectors_mut(q));
                     step_fixed::<O, $ni, $no, $s, $m>(o, coef, &uv, q0, q, feed, out)
                 })*
-                _ => o.run_apart(Generic { shape, coef, u, q0, q, feed, y }),
+                _ => o.run_apart(Generic(BlockStep { shape, coef, u, q0, q, feed, y })),
             }
         };
     }
@@ -810,8 +802,8 @@ const MAX_GENERIC_OUT: usize = 32;
 /// noise and 12 excess patterns).
 pub(crate) const MAX_GENERIC_IN: usize = 32;
 
-/// [`step_generic`]'s arguments, for its own call ([`Ops::run_apart`]).
-struct Generic<'a> {
+/// A block's step arguments as flat slices, for a kernel run of its own.
+struct BlockStep<'a> {
     shape: Shape,
     coef: &'a [f64],
     u: &'a [f64],
@@ -821,16 +813,16 @@ struct Generic<'a> {
     y: &'a mut [f64],
 }
 
+/// [`step_generic`] on the arguments, for its own call ([`Ops::run_apart`]).
+struct Generic<'a>(BlockStep<'a>);
+
 impl Kernel for Generic<'_> {
     type Output = ();
     #[inline(always)]
     fn run<O: Ops>(self, o: O) {
-        let (coef, q0, q) = (
-            O::vectors(self.coef),
-            O::vectors(self.q0),
-            O::vectors_mut(self.q),
-        );
-        step_generic(o, self.shape, coef, self.u, q0, q, self.feed, self.y)
+        let a = self.0;
+        let (coef, q0, q) = (O::vectors(a.coef), O::vectors(a.q0), O::vectors_mut(a.q));
+        step_generic(o, a.shape, coef, a.u, q0, q, a.feed, a.y)
     }
 }
 

@@ -1029,16 +1029,9 @@ pub struct FastPropagator {
     simd: Token,
     /// Whether `u_us` has feedthrough from the voltages.
     u_us_reads_v: bool,
-    /// The inputs and result of the last [`prepare`](Self::prepare) while they are still
-    /// valid (nothing it reads changed since): preparing again is then a copy.
-    prepared: Option<Prepared>,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-struct Prepared {
-    noise: [u64; N_TUBES],
-    u_sat: u64,
-    u_us: [f64; N_TUBES],
+    /// Whether the inputs the last [`prepare`](Self::prepare) set still hold (nothing it
+    /// reads changed since; the plant then does not prepare them again).
+    prepared: bool,
 }
 
 /// Doubles per packed column of a pattern transform (12 padded to whole vectors).
@@ -1603,7 +1596,7 @@ impl FastPropagator {
             dt,
             simd,
             u_us_reads_v,
-            prepared: None,
+            prepared: false,
         };
         p.discretised(dt);
         p.refresh_outputs();
@@ -1896,7 +1889,7 @@ impl FastPropagator {
             return;
         }
         if self.u_us_reads_v {
-            self.prepared = None;
+            self.prepared = false;
         }
         self.u_phys[PIN_V..PIN_V + N_SPEAKERS].copy_from_slice(v);
         for a in 0..N_SPEAKERS {
@@ -1930,21 +1923,9 @@ impl FastPropagator {
 
     /// Sets the noise, computes `u_us` (with zero excess) and sets the dead-zone excess.
     pub fn prepare(&mut self, noise: &[f64], u_sat: f64, u_us: &mut [f64; N_TUBES]) {
-        let mut nz = [0.0; N_TUBES];
-        nz.copy_from_slice(&noise[..N_TUBES]);
-        let key = (nz.map(f64::to_bits), u_sat.to_bits());
-        if let Some(p) = &self.prepared {
-            // Compared without an early exit (`==` on the arrays called memcmp).
-            let same = p
-                .noise
-                .iter()
-                .zip(&key.0)
-                .fold(true, |eq, (a, b)| eq & (a == b));
-            if same && p.u_sat == key.1 {
-                *u_us = p.u_us;
-                return;
-            }
-        }
+        let noise = noise
+            .first_chunk::<N_TUBES>()
+            .expect("a noise value per tube");
         struct Run<'a> {
             p: &'a mut FastPropagator,
             noise: &'a [f64; N_TUBES],
@@ -1967,21 +1948,17 @@ impl FastPropagator {
         let simd = self.simd;
         simd.run(Run {
             p: self,
-            noise: &nz,
+            noise,
             u_sat,
             u_us,
         });
-        self.prepared = Some(Prepared {
-            noise: key.0,
-            u_sat: key.1,
-            u_us: *u_us,
-        });
+        self.prepared = true;
     }
 
     /// Whether the inputs [`prepare`](Self::prepare) set still hold (nothing they depend
     /// on changed since).
     pub fn is_prepared(&self) -> bool {
-        self.prepared.is_some()
+        self.prepared
     }
 
     /// Microphone pressures with the current inputs.
@@ -2184,7 +2161,7 @@ impl FastPropagator {
         self.backwards = !self.backwards;
         self.dense_outputs();
         self.undoable = true;
-        self.prepared = None;
+        self.prepared = false;
         // A non-finite mode makes every output sum it enters non-finite.
         rest_finite && self.y_pat.iter().all(|v| v.is_finite())
     }
@@ -2198,7 +2175,7 @@ impl FastPropagator {
         std::mem::swap(&mut self.q, &mut self.q_prev);
         self.y_pat = self.y_prev;
         self.undoable = false;
-        self.prepared = None;
+        self.prepared = false;
         true
     }
 
@@ -2317,7 +2294,7 @@ impl FastPropagator {
             ));
         }
         self.undoable = false;
-        self.prepared = None;
+        self.prepared = false;
         // Zero the padding too (a non-finite input of a failed step reaches it).
         self.q.as_mut_slice().fill(0.0);
         let mut off = 0;
@@ -2453,7 +2430,7 @@ impl FastPropagator {
     /// Sets the state from symmetry-basis coordinates `x_T = T^T x`.
     pub(crate) fn set_symmetry_state(&mut self, xt: &DVector<f64>) {
         self.undoable = false;
-        self.prepared = None;
+        self.prepared = false;
         // Zero the padding (a non-finite input of a failed step reaches it).
         self.q.as_mut_slice().fill(0.0);
         for u in &mut self.units {

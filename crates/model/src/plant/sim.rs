@@ -393,11 +393,11 @@ impl Plant {
 
     /// One internal step from `t`; returns whether the state stayed finite.
     fn internal_step(&mut self, t: f64, dt: f64) -> bool {
-        // The fast propagator keeps the inputs it prepared until what they depend on changes
-        // (its state: every internal step; voltages that reach u_us). So they are still set
+        // The fast propagator knows whether the inputs it prepared still hold (cleared by
+        // every internal step, every state change, voltages that reach u_us). They hold
         // only at a communication step's start, from the end of the last call or a restore,
-        // for `self.time` (the noise changes only where its inputs are prepared). Preparing
-        // them again there found them cached, at about 100 instructions per step.
+        // for `self.time` (the noise changes only where its inputs are prepared), and are
+        // not prepared twice.
         let ready = matches!(&self.engine, Engine::Fast(f) if f.is_prepared());
         if !ready {
             self.prepare_inputs(t);

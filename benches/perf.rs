@@ -183,8 +183,19 @@ fn main() {
         String::new(),
     );
     let n = 8192;
-    // 0 to 1 s from fresh instances (linear: the grids saturate from about 2 s on).
+    // 0 to 1 s from fresh instances (linear: the grids saturate from about 2 s on), and the
+    // library plant per instruction set over the same 0 to 1 s, all interleaved run by run:
+    // timed in stretches of their own, the doStep's FMI layer cost 0.03 to 0.30 us per step
+    // from one bench run to the next (the host's load changes within seconds), enough to move
+    // the doStep's ratio to its limit by half.
+    let isa = Isa::selected();
+    let levels = Isa::available();
+    let fresh: Vec<Plant> = levels
+        .iter()
+        .map(|&i| Plant::with_isa(PlantConfig::default(), i).unwrap())
+        .collect();
     let mut runs = Vec::new();
+    let mut per_level = vec![Vec::new(); levels.len()];
     let mut first = Some(plant);
     for _ in 0..RUNS {
         let mut inst = first.take().unwrap_or_else(|| init(&pf).0);
@@ -193,6 +204,14 @@ fn main() {
             inst.do_step(k as f64 * STEP, STEP).unwrap();
         }
         runs.push(t.elapsed());
+        for (p0, d) in fresh.iter().zip(per_level.iter_mut()) {
+            let mut p = p0.clone();
+            let t = Instant::now();
+            for _ in 0..n {
+                p.step(&[0.0; 6], STEP).unwrap();
+            }
+            d.push(t.elapsed());
+        }
     }
     let us_step = median_us(runs, n);
     row(
@@ -210,24 +229,6 @@ fn main() {
         format!("{us_ctrl:.2} us"),
         String::new(),
     );
-    // The library plant per instruction set, the same 0 to 1 s, the sets interleaved.
-    let isa = Isa::selected();
-    let levels = Isa::available();
-    let fresh: Vec<Plant> = levels
-        .iter()
-        .map(|&i| Plant::with_isa(PlantConfig::default(), i).unwrap())
-        .collect();
-    let mut per_level = vec![Vec::new(); levels.len()];
-    for _ in 0..RUNS {
-        for (p0, d) in fresh.iter().zip(per_level.iter_mut()) {
-            let mut p = p0.clone();
-            let t = Instant::now();
-            for _ in 0..n {
-                p.step(&[0.0; 6], STEP).unwrap();
-            }
-            d.push(t.elapsed());
-        }
-    }
     let us_levels: Vec<f64> = per_level.into_iter().map(|d| median_us(d, n)).collect();
     let at = levels.iter().position(|&i| i == isa).unwrap();
     let us_lib = us_levels[at];

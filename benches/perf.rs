@@ -387,18 +387,19 @@ fn main() {
         ),
     );
 
-    // 2. Memory per plant instance.
+    // 2. Memory per plant instance: what 16 more instances add once 4 are alive. Counted
+    // from the first instance, the RSS also moved with the allocator's handling of the
+    // construction's freed temporaries (about 20 MB at its peak): -298 to 2401 kB per
+    // instance between runs of this bench.
+    let mut keep: Vec<_> = (0..4).map(|_| init(&pf).0).collect();
     let before = rss_kib();
-    let mut keep = Vec::new();
-    for _ in 0..8 {
-        keep.push(init(&pf).0);
-    }
-    let per = (rss_kib() - before) / 8.0;
+    keep.extend((0..16).map(|_| init(&pf).0));
+    let per = (rss_kib() - before) / 16.0;
     drop(keep);
     row(
         "memory per initialized plant instance (RSS)",
         format!("{:.0} kB", per),
-        String::new(),
+        "16 more beside 4".into(),
     );
 
     // 3. Closed loop through the project's master, the 15 s scenario.

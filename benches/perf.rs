@@ -185,9 +185,10 @@ fn main() {
     let n = 8192;
     // 0 to 1 s from fresh instances (linear: the grids saturate from about 2 s on), and the
     // library plant per instruction set over the same 0 to 1 s, all interleaved run by run:
-    // timed in stretches of their own, the doStep's FMI layer cost 0.03 to 0.30 us per step
-    // from one bench run to the next (the host's load changes within seconds), enough to move
-    // the doStep's ratio to its limit by half.
+    // timed first in a stretch of its own, the doStep read 0.16-0.30 us above the library
+    // step in 6 of 7 `cargo bench` runs and 0.03-0.07 us in 6 runs of this binary started
+    // directly (the cause was not found), enough to move the doStep's ratio to its limit by
+    // half.
     let isa = Isa::selected();
     let levels = Isa::available();
     let fresh: Vec<Plant> = levels

@@ -22,7 +22,8 @@ fn main() -> Result<(), String> {
             .map_err(|e| format!("steps = '{s}' is not a count: {e}"))?,
         None => 20_000,
     };
-    let fmu = Fmu::open(Path::new(&path)).map_err(|e| e.to_string())?;
+    let e = |e: rijke_master::Error| e.to_string();
+    let fmu = Fmu::open(Path::new(&path)).map_err(e)?;
     let mut inst = fmu
         .instantiate(
             "steps",
@@ -31,9 +32,8 @@ fn main() -> Result<(), String> {
                 sink: None,
             },
         )
-        .map_err(|e| e.to_string())?;
+        .map_err(e)?;
     let h = 1.0 / 8192.0;
-    let e = |e: rijke_master::Error| e.to_string();
     inst.setup_experiment(None, 0.0, None).map_err(e)?;
     inst.enter_initialization_mode().map_err(e)?;
     inst.exit_initialization_mode().map_err(e)?;

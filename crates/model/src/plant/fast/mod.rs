@@ -73,13 +73,6 @@ const _: () = assert!(N_PIN <= kernel::MAX_GENERIC_IN);
 const POUT_U: usize = N_TUBES;
 const N_POUT: usize = 2 * N_TUBES;
 
-fn find_index(names: &[String], name: &str) -> Result<usize, String> {
-    names
-        .iter()
-        .position(|s| s == name)
-        .ok_or(format!("network has no signal {name}"))
-}
-
 /// Per-unit numbers for reports.
 #[derive(Clone, Debug, Serialize)]
 pub struct UnitInfo {

@@ -422,7 +422,7 @@ impl CoSimModel for AnnularRijke {
         _ctx: &Context,
     ) -> Result<StepResult, String> {
         let plant = self.plant.as_mut().ok_or("the plant is not initialized")?;
-        let internal = h / plant.config().internal_dt();
+        let internal = plant.internal_steps(h);
         if internal > MAX_INTERNAL_STEPS {
             return Ok(StepResult::Discard(format!(
                 "communication step {h:e} s needs {internal:e} internal steps, more than \

@@ -263,6 +263,20 @@ fn stepping_is_independent_of_the_communication_grid() {
     }
     assert!((c.time() - 0.1).abs() < 1e-12);
     assert!(c.p_mic().iter().all(|v| v.is_finite()));
+    // The internal steps a step takes (what the FMU bounds): whole internal steps, and a
+    // remainder as one more. H is 1 internal step at the default, 4 at substeps = 4.
+    for (h, n) in [(H, 1.0), (3.0 * H, 3.0), (2.5 * H, 3.0), (h, 1.0)] {
+        assert_eq!(c.internal_steps(h), n, "h = {h}");
+    }
+    let mut f = Plant::new(PlantConfig {
+        substeps: 4,
+        ..PlantConfig::default()
+    })
+    .unwrap();
+    for (h, n) in [(H, 4.0), (0.5 * H, 2.0), (0.3 * H, 2.0), (1.0, 32768.0)] {
+        assert_eq!(f.internal_steps(h), n, "substeps 4, h = {h}");
+    }
+    assert_eq!(f.internal_steps(f64::MAX), f64::INFINITY);
 }
 
 #[test]

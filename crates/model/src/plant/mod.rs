@@ -1,5 +1,6 @@
 //! The time-domain plant: the exact linear network plus heat-release saturation and noise.
 
+mod channels;
 pub mod config;
 pub mod exact;
 pub mod fast;

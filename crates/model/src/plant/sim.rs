@@ -7,6 +7,7 @@
 //! grid saturates, so the linear regime is exact and only the saturated part carries a
 //! hold error (measured against finer internal steps in the tests).
 
+use super::channels::Channels;
 use super::config::{PlantConfig, Propagation};
 use super::exact::Propagator;
 use super::fast::{FastPropagator, UnitInfo};
@@ -37,11 +38,7 @@ struct Reference {
     prop: Propagator,
     z: DVector<f64>,
     u: DVector<f64>,
-    idx_v: [usize; N_SPEAKERS],
-    idx_n: [usize; N_TUBES],
-    idx_d: [usize; N_TUBES],
-    out_p: [usize; N_TUBES],
-    out_u: [usize; N_TUBES],
+    ch: Channels,
 }
 
 #[derive(Clone, Debug)]
@@ -108,13 +105,6 @@ struct Rollback {
     /// Time and noise always; the state vector `z` only for steps of several internal steps
     /// (the fast propagation undoes a single internal step in O(1)).
     state: PlantState,
-}
-
-fn index(names: &[String], name: &str) -> Result<usize, String> {
-    names
-        .iter()
-        .position(|s| s == name)
-        .ok_or(format!("network has no signal {name}"))
 }
 
 impl Plant {
@@ -292,6 +282,22 @@ impl Plant {
         self.noise.set_rms(rms);
     }
 
+    /// How many internal steps a communication step `h` takes (a remainder counts as one).
+    pub fn internal_steps(&mut self, h: f64) -> f64 {
+        let s = self.split_of(h);
+        s.whole + f64::from(u8::from(s.with_remainder))
+    }
+
+    /// The split of `h` into internal steps. The internal step is fixed with the
+    /// configuration, so the split is kept for the next call with the same `h` (a division
+    /// per step on its path to everything else showed in the step's profile).
+    fn split_of(&mut self, h: f64) -> StepSplit {
+        match self.split {
+            Some(s) if s.h.to_bits() == h.to_bits() => s,
+            _ => *self.split.insert(StepSplit::of(h, self.cfg.internal_dt())),
+        }
+    }
+
     /// Advances by `h > 0` with the speaker voltages `v_act` held. On an error the plant is
     /// left exactly as it was before the call.
     pub fn step(&mut self, v_act: &[f64; N_SPEAKERS], h: f64) -> Result<(), String> {
@@ -301,19 +307,13 @@ impl Plant {
         if let Some(j) = v_act.iter().position(|v| !v.is_finite()) {
             return Err(format!("v_act[{}] = {} is not finite", j + 1, v_act[j]));
         }
-        // The internal step is fixed with the configuration (a division per step, kept with
-        // the split: on its path to everything else, it showed in the step's profile).
-        let split = match self.split {
-            Some(s) if s.h.to_bits() == h.to_bits() => s,
-            _ => *self.split.insert(StepSplit::of(h, self.cfg.internal_dt())),
-        };
         let StepSplit {
             dt,
             whole,
             remainder,
             with_remainder,
             ..
-        } = split;
+        } = self.split_of(h);
         let internal = whole as u64 + u64::from(with_remainder);
 
         let undo_in_place = internal == 1 && matches!(self.engine, Engine::Fast(_));
@@ -383,7 +383,7 @@ impl Plant {
         self.v_act = *v_act;
         match &mut self.engine {
             Engine::Reference(r) => {
-                for (j, &i) in r.idx_v.iter().enumerate() {
+                for (j, &i) in r.ch.v_act.iter().enumerate() {
                     r.u[i] = v_act[j];
                 }
             }
@@ -429,7 +429,7 @@ impl Plant {
         match &self.engine {
             Engine::Reference(r) => {
                 for t in 0..N_TUBES {
-                    self.p_mic[t] = r.prop.output(r.out_p[t], &r.z, &r.u);
+                    self.p_mic[t] = r.prop.output(r.ch.p_mic[t], &r.z, &r.u);
                 }
             }
             Engine::Fast(f) => f.p_mic(&mut self.p_mic),
@@ -504,23 +504,10 @@ impl Rollback {
 impl Reference {
     fn new(cfg: &PlantConfig, net: &Network) -> Result<Self, String> {
         let prop = Propagator::new(net, cfg.internal_dt());
-        let ss = &net.ss;
-        let mut idx_v = [0; N_SPEAKERS];
-        for (j, v) in idx_v.iter_mut().enumerate() {
-            *v = index(&ss.inputs, &network::v_act(&(j + 1).to_string()))?;
-        }
-        let (mut idx_n, mut idx_d, mut out_p, mut out_u) =
-            ([0; N_TUBES], [0; N_TUBES], [0; N_TUBES], [0; N_TUBES]);
-        for k in 0..N_TUBES {
-            let l = (k + 1).to_string();
-            idx_n[k] = index(&ss.inputs, &network::noise(&l))?;
-            idx_d[k] = index(&ss.inputs, &network::excess(&l))?;
-            out_p[k] = index(&ss.outputs, &network::p_mic(&l))?;
-            out_u[k] = index(&ss.outputs, &network::u_us(&l))?;
-        }
+        let ch = Channels::of(&net.ss)?;
         // The explicit dead-zone update needs u_us free of direct feedthrough from d.
-        for &i in &out_u {
-            for &j in &idx_d {
+        for &i in &ch.u_us {
+            for &j in &ch.excess {
                 if prop.feedthrough(i, j) != 0.0 {
                     return Err("u_us has direct feedthrough from the dead-zone input".into());
                 }
@@ -528,29 +515,25 @@ impl Reference {
         }
         let z = initial_state(cfg, net, &prop)?;
         Ok(Reference {
-            u: DVector::zeros(ss.n_inputs()),
+            u: DVector::zeros(net.ss.n_inputs()),
             prop,
             z,
-            idx_v,
-            idx_n,
-            idx_d,
-            out_p,
-            out_u,
+            ch,
         })
     }
 
     #[allow(clippy::needless_range_loop)]
     fn prepare(&mut self, noise: &[f64], s: f64, u_us: &mut [f64; N_TUBES]) {
-        for (t, &i) in self.idx_n.iter().enumerate() {
+        for (t, &i) in self.ch.noise.iter().enumerate() {
             self.u[i] = noise[t];
         }
-        for &i in &self.idx_d {
+        for &i in &self.ch.excess {
             self.u[i] = 0.0;
         }
         for t in 0..N_TUBES {
-            let uu = self.prop.output(self.out_u[t], &self.z, &self.u);
+            let uu = self.prop.output(self.ch.u_us[t], &self.z, &self.u);
             u_us[t] = uu;
-            self.u[self.idx_d[t]] = uu - uu.clamp(-s, s);
+            self.u[self.ch.excess[t]] = uu - uu.clamp(-s, s);
         }
     }
 }

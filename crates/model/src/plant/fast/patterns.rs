@@ -3,10 +3,10 @@
 
 use super::{N_PIN, N_POUT, PIN_D, PIN_N, PIN_V, POUT_U};
 use crate::lti::StateSpace;
+use crate::plant::channels::Channels;
 use crate::plant::exact::speaker_patterns;
 use crate::plant::simd::Isa;
 use crate::rig::modal::{act_basis, mic_basis, tube_patterns};
-use crate::rig::network;
 use crate::rig::params::{N_SPEAKERS, N_TUBES};
 use nalgebra::DMatrix;
 
@@ -35,25 +35,19 @@ pub(super) fn pattern_bases() -> ([[f64; N_TUBES]; N_TUBES], [[f64; N_SPEAKERS];
     (e_tube, e_sp)
 }
 
-/// The network's physical channel indices: inputs `[v, n, d]`, outputs `[p, u_us]`.
+/// The network's physical channel indices in the pattern layout: inputs `[v, n, d]`,
+/// outputs `[p, u_us]` (the network must have these channels and no others).
 pub(super) fn channel_indices(
     ss: &StateSpace,
 ) -> Result<([usize; N_PIN], [usize; N_POUT]), String> {
-    let missing = |name: &str| format!("network has no signal {name}");
-    let input = |name: String| ss.input_index(&name).ok_or_else(|| missing(&name));
-    let output = |name: String| ss.output_index(&name).ok_or_else(|| missing(&name));
+    let c = Channels::of(ss)?;
     let mut in_idx = [0usize; N_PIN];
     let mut out_idx = [0usize; N_POUT];
-    for j in 0..N_SPEAKERS {
-        in_idx[PIN_V + j] = input(network::v_act(&(j + 1).to_string()))?;
-    }
-    for k in 0..N_TUBES {
-        let l = (k + 1).to_string();
-        in_idx[PIN_N + k] = input(network::noise(&l))?;
-        in_idx[PIN_D + k] = input(network::excess(&l))?;
-        out_idx[k] = output(network::p_mic(&l))?;
-        out_idx[POUT_U + k] = output(network::u_us(&l))?;
-    }
+    in_idx[PIN_V..PIN_N].copy_from_slice(&c.v_act);
+    in_idx[PIN_N..PIN_D].copy_from_slice(&c.noise);
+    in_idx[PIN_D..].copy_from_slice(&c.excess);
+    out_idx[..POUT_U].copy_from_slice(&c.p_mic);
+    out_idx[POUT_U..].copy_from_slice(&c.u_us);
     if in_idx.len() != ss.n_inputs() || out_idx.len() != ss.n_outputs() {
         return Err("unexpected network channels".into());
     }

@@ -161,7 +161,7 @@ impl FastPropagator {
 
     /// The units of a partition, each with its inputs and the outputs it owns (every
     /// pattern output lies inside exactly one unit), isolated ones merged into one.
-    pub(super) fn units(
+    fn units(
         at: &Sparse<f64>,
         b_pat: &DMatrix<f64>,
         c_pat: &DMatrix<f64>,
@@ -232,11 +232,7 @@ impl FastPropagator {
         Ok((units, owner))
     }
 
-    pub(super) fn unit(
-        spec: UnitSpec,
-        simd: Token,
-        known: &mut Vec<Decomposition>,
-    ) -> Result<Unit, String> {
+    fn unit(spec: UnitSpec, simd: Token, known: &mut Vec<Decomposition>) -> Result<Unit, String> {
         let UnitSpec {
             span,
             nr,

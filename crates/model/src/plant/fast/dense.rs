@@ -18,10 +18,10 @@ impl Row {
 
 #[derive(Clone, Debug)]
 pub(super) struct Dense {
-    pub(super) a: DMatrix<f64>,
-    pub(super) b: DMatrix<f64>,
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
     pub(super) c: DMatrix<f64>,
-    pub(super) lanes: usize,
+    lanes: usize,
     /// Where its own state (padded like a column: the padding stays zero, as do Phi's
     /// padding rows) and its columns of `[Phi Gamma]` start in the propagator's packed
     /// buffers (doubles), beside the modal units' (so the step's buffer swap covers it too),

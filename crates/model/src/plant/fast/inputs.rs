@@ -25,7 +25,7 @@ impl FastPropagator {
 
     /// Tube-pattern inputs from physical ones: `x_b = sum_k e_tube[k][b] x_k`.
     #[inline(always)]
-    pub(super) fn set_tube_inputs_with<O: Ops>(&mut self, o: O, base: usize, x: &[f64; N_TUBES]) {
+    fn set_tube_inputs_with<O: Ops>(&mut self, o: O, base: usize, x: &[f64; N_TUBES]) {
         self.u_phys[base..base + N_TUBES].copy_from_slice(x);
         let mut acc = Row::zero();
         if x.iter().any(|&v| v != 0.0) {
@@ -38,7 +38,7 @@ impl FastPropagator {
     /// Physical outputs (`base` 0: `p_mic`, `POUT_U`: `u_us`) with feedthrough:
     /// `y_k = sum_b e_pat[b][k] y_b + D u`.
     #[inline(always)]
-    pub(super) fn outputs_with<O: Ops>(&self, o: O, base: usize, y: &mut [f64; N_TUBES]) {
+    fn outputs_with<O: Ops>(&self, o: O, base: usize, y: &mut [f64; N_TUBES]) {
         let mut acc = Row::zero();
         let rows = self.pat_cols.len() / N_TUBES;
         let yb = &self.y_pat[base..base + N_TUBES];

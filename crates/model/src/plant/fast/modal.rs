@@ -7,7 +7,7 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
 /// `phi(z) h` with `phi(z) = (e^z - 1) / z`, `z = lambda h`, accurate for small `|z|`.
-pub(super) fn zoh_factor(lam: Complex64, h: f64) -> Complex64 {
+fn zoh_factor(lam: Complex64, h: f64) -> Complex64 {
     if lam == Complex64::new(0.0, 0.0) {
         return Complex64::new(h, 0.0);
     }
@@ -71,7 +71,7 @@ pub(super) struct Modal {
 }
 
 /// A modal unit's coefficients per mode: `mu` and per input `g` (re, im).
-pub(super) type ModeCoefficients = ((Vec<f64>, Vec<f64>), (Vec<Vec<f64>>, Vec<Vec<f64>>));
+type ModeCoefficients = ((Vec<f64>, Vec<f64>), (Vec<Vec<f64>>, Vec<Vec<f64>>));
 
 impl Modal {
     /// Its packed coefficients for the step `dt`.
@@ -109,7 +109,7 @@ impl Modal {
     /// Where mode `j`'s real part is in the propagator's state buffer (its imaginary part
     /// is a vector further): in its own chunks, lane `j % lanes` of chunk `j / lanes`, or
     /// in its group's, its lane of row `j`.
-    pub(super) fn mode_at(&self, j: usize) -> usize {
+    fn mode_at(&self, j: usize) -> usize {
         let l = self.shape.lanes;
         match self.lane {
             None => self.q_at + 2 * (j / l) * l + j % l,
@@ -118,7 +118,7 @@ impl Modal {
     }
 
     /// Doubles from a mode's real part to its imaginary part.
-    pub(super) fn im_offset(&self) -> usize {
+    fn im_offset(&self) -> usize {
         self.lane.map_or(self.shape.lanes, |(_, width)| width)
     }
 
@@ -168,7 +168,7 @@ impl Modal {
     }
 
     /// `Y~_j x_F` for mode `j`.
-    pub(super) fn feed_term(&self, j: usize, xf: &DVector<f64>) -> Complex64 {
+    fn feed_term(&self, j: usize, xf: &DVector<f64>) -> Complex64 {
         match &self.feed {
             Some(f) => (0..xf.len()).map(|i| f.ytil[(j, i)] * xf[i]).sum(),
             None => Complex64::new(0.0, 0.0),

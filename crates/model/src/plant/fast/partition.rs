@@ -11,10 +11,10 @@ use nalgebra::DMatrix;
 /// feeder it reads (if any). Units are the closures of the tube patterns under "depends
 /// on" (an asymmetric rig couples patterns: their common closure is one unit), then the
 /// closures of what is left.
-pub(super) type Partition = (Vec<Vec<usize>>, Vec<(Vec<usize>, Option<usize>)>);
+type Partition = (Vec<Vec<usize>>, Vec<(Vec<usize>, Option<usize>)>);
 
 /// The states reachable from `seed` (itself included) along `edges[i]` (i to each listed j).
-pub(super) fn reachable(seed: &[usize], edges: &[Vec<usize>]) -> Vec<bool> {
+fn reachable(seed: &[usize], edges: &[Vec<usize>]) -> Vec<bool> {
     let mut inside = vec![false; edges.len()];
     let mut stack = seed.to_vec();
     for &s in seed {

@@ -9,23 +9,23 @@ use crate::plant::kernel;
 use crate::plant::simd::{HalfToken, Kernel, Ops};
 
 /// One group's step, in the lanes of the operations it runs with (its width).
-pub(super) struct GroupStep<'a> {
-    pub(super) modes: usize,
-    pub(super) nf: usize,
+struct GroupStep<'a> {
+    modes: usize,
+    nf: usize,
     /// Its input channels (slot-major, then the feeders'), and its output channels.
-    pub(super) chans: &'a [usize],
+    chans: &'a [usize],
     /// Slots whose lanes read consecutive channels, from their first ([`TaskKind::Group`]).
-    pub(super) runs: [Option<usize>; kernel::LANE_IN],
+    runs: [Option<usize>; kernel::LANE_IN],
     /// Whether the noise slot's gains are 1 in this step (the nominal one of a group with
     /// [`TaskKind::Group::unit_noise`]): added, not read.
-    pub(super) unit_noise: bool,
-    pub(super) outs: LaneOutputs<'a>,
-    pub(super) u_pat: &'a [f64; N_PIN + 1],
+    unit_noise: bool,
+    outs: LaneOutputs<'a>,
+    u_pat: &'a [f64; N_PIN + 1],
     /// Its coefficients and its state before the step (from their starts on), its new state.
-    pub(super) coef: &'a [f64],
-    pub(super) q0: &'a [f64],
-    pub(super) q: &'a mut [f64],
-    pub(super) y_pat: &'a mut [f64; N_POUT],
+    coef: &'a [f64],
+    q0: &'a [f64],
+    q: &'a mut [f64],
+    y_pat: &'a mut [f64; N_POUT],
 }
 
 impl Kernel for GroupStep<'_> {
@@ -99,7 +99,7 @@ pub(super) struct LaneOutputs<'a> {
 /// with a check of the channel and of its bound, the stores took 225 instructions per step
 /// (AVX2), against the rows' 2,500.
 #[inline(always)]
-pub(super) fn scatter_lanes<O: Ops>(
+fn scatter_lanes<O: Ops>(
     y: &[O::V; kernel::LANE_OUT],
     outs: LaneOutputs,
     y_pat: &mut [f64; N_POUT],
@@ -124,12 +124,7 @@ pub(super) fn scatter_lanes<O: Ops>(
 /// Runs a group's kernel at the group's width: the level's own, or its half width (a
 /// call into that level's context, [`HalfToken`]).
 #[inline(always)]
-pub(super) fn at_width<O: Ops, K: Kernel<Output = ()>>(
-    o: O,
-    lanes: usize,
-    half: Option<HalfToken>,
-    k: K,
-) {
+fn at_width<O: Ops, K: Kernel<Output = ()>>(o: O, lanes: usize, half: Option<HalfToken>, k: K) {
     if lanes == O::LANES {
         k.run(o);
     } else {
@@ -138,13 +133,13 @@ pub(super) fn at_width<O: Ops, K: Kernel<Output = ()>>(
 }
 
 /// One group's outputs from its state, in the lanes of the operations it runs with.
-pub(super) struct GroupOutputs<'a> {
-    pub(super) modes: usize,
-    pub(super) nf: usize,
-    pub(super) outs: LaneOutputs<'a>,
-    pub(super) coef: &'a [f64],
-    pub(super) q: &'a [f64],
-    pub(super) y_pat: &'a mut [f64; N_POUT],
+struct GroupOutputs<'a> {
+    modes: usize,
+    nf: usize,
+    outs: LaneOutputs<'a>,
+    coef: &'a [f64],
+    q: &'a [f64],
+    y_pat: &'a mut [f64; N_POUT],
 }
 
 impl Kernel for GroupOutputs<'_> {
@@ -316,7 +311,7 @@ impl FastPropagator {
     }
 
     /// The pattern outputs of the dense units (`C x`; none in the symmetric rig).
-    pub(super) fn dense_outputs(&mut self) {
+    fn dense_outputs(&mut self) {
         for &i in &self.dense_owners {
             let unit = &self.units[i];
             if let Kind::Dense(d) = &unit.kind {

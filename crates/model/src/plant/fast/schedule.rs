@@ -31,7 +31,7 @@ pub(super) fn scale_noise_gains(units: &mut [Unit], g: &Group, dt: f64) -> bool 
 }
 
 /// An input slot no channel feeds: the pattern input kept zero after the others.
-pub(super) const NO_CHANNEL: usize = N_PIN;
+const NO_CHANNEL: usize = N_PIN;
 /// An output lane no unit owns.
 pub(super) const NO_OUTPUT: usize = usize::MAX;
 
@@ -53,7 +53,7 @@ pub(super) struct Group {
     pub(super) feeders: Vec<Option<usize>>,
     pub(super) modes: usize,
     /// Feeder states (of every member's feeder).
-    pub(super) nf: usize,
+    nf: usize,
     /// Its width: the kernels' lanes, or their half width ([`Isa::half_lanes`]) for a group
     /// that would fill only half of them.
     pub(super) lanes: usize,
@@ -64,7 +64,7 @@ pub(super) struct Group {
 }
 
 impl Group {
-    pub(super) fn empty(lanes: usize) -> Group {
+    fn empty(lanes: usize) -> Group {
         Group {
             members: Vec::new(),
             slots: Vec::new(),
@@ -83,7 +83,7 @@ impl Group {
     pub(super) fn coef_len(&self) -> usize {
         self.rows_len() + kernel::lane_feeder_vectors(self.nf) * self.lanes
     }
-    pub(super) fn rows_len(&self) -> usize {
+    fn rows_len(&self) -> usize {
         kernel::lane_vectors(self.modes, self.nf) * self.lanes
     }
     /// Doubles of its state: the modes' rows (re, im), then the feeders' states.
@@ -150,7 +150,7 @@ impl Group {
 }
 
 /// The input slot (by kind) of pattern input channel `c`.
-pub(super) fn input_slot(c: usize) -> usize {
+fn input_slot(c: usize) -> usize {
     if c < PIN_N {
         0
     } else if c < PIN_D {
@@ -256,10 +256,10 @@ pub(super) enum TaskKind {
 /// (earlier in the state buffer than the unit's own: feeders come first).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct FeedAt {
-    pub(super) c_at: usize,
-    pub(super) c_len: usize,
-    pub(super) x_at: usize,
-    pub(super) x_len: usize,
+    c_at: usize,
+    c_len: usize,
+    x_at: usize,
+    x_len: usize,
 }
 
 impl Task {
@@ -287,7 +287,7 @@ impl Task {
 }
 
 /// A unit's input and output channels appended to `io`: their ranges.
-pub(super) fn unit_io(io: &mut Vec<usize>, u: &Unit) -> ((usize, usize), (usize, usize)) {
+fn unit_io(io: &mut Vec<usize>, u: &Unit) -> ((usize, usize), (usize, usize)) {
     let inputs = (io.len(), u.inputs.len());
     io.extend(&u.inputs);
     let outputs = (io.len(), u.outputs.len());
@@ -297,7 +297,7 @@ pub(super) fn unit_io(io: &mut Vec<usize>, u: &Unit) -> ((usize, usize), (usize,
 
 /// The first of `chans` if they are consecutive channels below `end` (a run the step copies
 /// as one vector).
-pub(super) fn run_from(chans: &[usize], end: usize) -> Option<usize> {
+fn run_from(chans: &[usize], end: usize) -> Option<usize> {
     let c0 = chans[0];
     // The bound first: a lane without a member has NO_OUTPUT (usize::MAX), and `c0 + l`
     // must not overflow.

@@ -53,7 +53,7 @@ impl Unit {
 
     /// A modal unit that nothing drives and nothing reads (an annulus mode no tube pattern
     /// couples to): only its own decay.
-    pub(super) fn is_isolated(&self) -> bool {
+    fn is_isolated(&self) -> bool {
         self.inputs.is_empty()
             && self.outputs.is_empty()
             && matches!(&self.kind, Kind::Modal(m) if m.feed.is_none())
@@ -61,7 +61,7 @@ impl Unit {
 
     /// One unit of isolated units (block-diagonal), so that they cost one kernel call per
     /// step instead of one each.
-    pub(super) fn merge_isolated(parts: Vec<Unit>) -> Unit {
+    fn merge_isolated(parts: Vec<Unit>) -> Unit {
         let states: Vec<usize> = parts.iter().flat_map(|u| u.states.clone()).collect();
         let n = states.len();
         let mut a = DMatrix::zeros(n, n);
@@ -94,17 +94,17 @@ impl Unit {
 /// A unit block's eigenvalues and (unscaled) packed eigenvectors, kept while the units are
 /// built.
 pub(super) struct Decomposition {
-    pub(super) a: DMatrix<f64>,
-    pub(super) vals: Vec<Complex64>,
-    pub(super) u: DMatrix<f64>,
+    a: DMatrix<f64>,
+    vals: Vec<Complex64>,
+    u: DMatrix<f64>,
 }
 
 /// Blocks smaller than this are decomposed without looking for a sign-similar one.
-pub(super) const SHARE_MIN: usize = 16;
+const SHARE_MIN: usize = 16;
 
 /// Relative entry tolerance of a sign-similar block (the rig's cos / sin pattern pairs differ
 /// by about 1e-15 of their largest entry).
-pub(super) const SHARE_TOL: f64 = 1e-13;
+const SHARE_TOL: f64 = 1e-13;
 
 /// `eigen_packed(a)`, or a decomposition already computed for a block `b` with
 /// `a = S b S` (a cos pattern's for its sin partner, [`sign_similarity`]): its eigenvalues

@@ -7,4 +7,6 @@ cd "$here"
 export RIJKE_PYTHON="$(bash scripts/python-env.sh | tail -n 1)"
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
+# The docs' links resolve (private items too: the model's docs are mostly for its developers).
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --document-private-items --quiet
 cargo test --workspace --release

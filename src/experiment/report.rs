@@ -51,7 +51,7 @@ pub struct LimitCycle {
     pub window_s: (f64, f64),
     /// cos m=5, sin m=5, cos m=6.
     pub amplitude_pa: [f64; 3],
-    /// Peak of the power spectral density of p_mic[3] over the window.
+    /// Peak of the power spectral density of `p_mic[3]` over the window.
     pub frequency_hz: f64,
     /// Largest relative change of an amplitude against the previous half second.
     pub relative_change: f64,
@@ -98,7 +98,7 @@ pub struct Summary {
     pub scenario: &'static str,
     /// Before the first switch-on (the paper's 3 to 4 s for Fig. 13, all of it for Fig. 14).
     pub uncontrolled_window_s: (f64, f64),
-    /// Peak |p_mic[3]| over the uncontrolled window.
+    /// Peak `|p_mic[3]|` over the uncontrolled window.
     pub uncontrolled_peak_p_mic3_pa: f64,
     /// Peak modal pressures (cos m=5, sin m=5, cos m=6) over the uncontrolled window.
     pub uncontrolled_peak_modal_pa: [f64; 3],

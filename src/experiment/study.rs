@@ -327,7 +327,7 @@ impl SampleSpec {
     }
 
     /// The per-tube start values of the plant FMU, `tube_<Q>[k] = nominal(Q) (1 + d_k)`
-    /// (its rule: effective value = all-tube parameter x tube_Q[k] / nominal(Q), the
+    /// (its rule: effective value = all-tube parameter x `tube_Q[k]` / nominal(Q), the
     /// all-tube parameters staying nominal). Only quantities that deviate are set, so a
     /// nominal sample runs on any plant FMU.
     pub fn tube_start_values(&self, rig: &RigParams) -> Vec<StartValue> {

@@ -13,14 +13,14 @@
 //! zero and add zero to every sum.
 //!
 //! The output sums run in the lanes and are combined in a fixed order at the end, and
-//! [`outputs`] evaluates exactly the expressions of the fused [`step`] (with the same
+//! [`outputs_with`] evaluates exactly the expressions of the fused [`step_with`] (with the same
 //! fused or unfused multiply-adds), so outputs recomputed after a restore equal those of an
 //! uninterrupted run, bit for bit, on every instruction set. Between instruction sets the
 //! bits differ (lane count and FMA change the rounding); a process uses one (`simd`).
 //!
 //! A block fed by a dense subsystem adds that subsystem's contribution `c_feed x_F` to its
 //! output sums in the lanes too (the feeder's state packed like a column of [`combine_with`]),
-//! after the modes, in [`step`] and [`outputs`] alike.
+//! after the modes, in [`step_with`] and [`outputs_with`] alike.
 //!
 //! A group of blocks of one shape (the rig's tube units) is stepped in the lanes instead
 //! ([`step_lanes`]): lane `l` is block `l`, one chunk per mode, so each lane's output sums
@@ -368,7 +368,7 @@ fn check(simd: Token, shape: Shape, coef: &Packed, q: &Packed) {
     assert_eq!(q.len(), shape.state_len());
 }
 
-/// [`outputs`] in the caller's SIMD context.
+/// A block's outputs in the caller's SIMD context (the tests' `outputs` dispatches to it).
 #[inline(always)]
 pub(crate) fn outputs_with<O: Ops>(
     o: O,
@@ -427,7 +427,7 @@ fn row<O: Ops>(o: O, c_re: O::V, c_imn: O::V, re: O::V, im: O::V) -> O::V {
     o.mul_add(c_re, re, o.mul(c_imn, im))
 }
 
-/// [`step`] in the caller's SIMD context.
+/// A block's step in the caller's SIMD context (the tests' `step` dispatches to it).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn step_with<O: Ops>(

@@ -12,11 +12,11 @@ pub const N_SPEAKERS: usize = 6;
 /// Gas properties.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Gas {
-    /// Mean pressure (Pa). [decision]
+    /// Mean pressure (Pa). \[decision\]
     pub p0: f64,
-    /// Specific gas constant (J/(kg K)). [decision]
+    /// Specific gas constant (J/(kg K)). \[decision\]
     pub r_gas: f64,
-    /// Ratio of specific heats. [decision]
+    /// Ratio of specific heats. \[decision\]
     pub gamma: f64,
 }
 
@@ -138,9 +138,9 @@ pub struct Speakers {
     pub corner_hz: f64,
     /// Electro-acoustic delay (s).
     pub delay: f64,
-    /// Axial position downstream of the annulus' upstream wall (m). [decision]
+    /// Axial position downstream of the annulus' upstream wall (m). \[decision\]
     pub xsp: f64,
-    /// Hole diameter (m). [decision]
+    /// Hole diameter (m). \[decision\]
     pub hole_diameter: f64,
 }
 
@@ -187,7 +187,7 @@ impl Default for PadeOrders {
 }
 
 /// Levine-Schwinger radiation, realised as the positive-real `Z(s) = M s Rr / (M s + Rr)`
-/// with `M = end_factor Rt / c_us` and `Rr = 4 end_factor^2` [decision].
+/// with `M = end_factor Rt / c_us` and `Rr = 4 end_factor^2` \[decision\].
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Radiation {
     pub end_factor: f64,

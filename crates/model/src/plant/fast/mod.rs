@@ -127,11 +127,11 @@ pub struct FastPropagator {
     pat_cols: Packed,
     /// Physical inputs `[v (6), n (12), d (12)]` and their patterns.
     u_phys: [f64; N_PIN],
-    /// (and a zero, [`NO_CHANNEL`]).
+    /// (and a zero, schedule's `NO_CHANNEL`).
     u_pat: [f64; N_PIN + 1],
     /// Pattern outputs of the current state (no feedthrough).
     y_pat: [f64; N_POUT],
-    /// Direct feedthrough of `p` and of `u_us` ([`feedthrough`]).
+    /// Direct feedthrough of `p` and of `u_us` ([`feedthrough`](patterns::feedthrough)).
     feed: Feedthrough,
     /// Which unit owns pattern output `o` and its row there.
     owner: [(usize, usize); N_POUT],

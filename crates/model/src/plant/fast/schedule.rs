@@ -54,7 +54,7 @@ pub(super) struct Group {
     pub(super) modes: usize,
     /// Feeder states (of every member's feeder).
     nf: usize,
-    /// Its width: the kernels' lanes, or their half width ([`Isa::half_lanes`]) for a group
+    /// Its width: the kernels' lanes, or their half width ([`Isa::half_lanes`](crate::plant::simd::Isa::half_lanes)) for a group
     /// that would fill only half of them.
     pub(super) lanes: usize,
     /// Whether its members' noise gains are 1 at the nominal step ([`scale_noise_gains`]).
@@ -95,7 +95,7 @@ impl Group {
     }
 
     /// Writes its coefficients for the step `dt` into the step's stream `data` (`dense`:
-    /// each dense unit's columns of `[Phi Gamma]` for `dt`, [`Dense::coefficients`]).
+    /// each dense unit's columns of `[Phi Gamma]` for `dt`, [`Dense::coefficients`](super::dense::Dense::coefficients)).
     pub(super) fn pack(
         &self,
         units: &[Unit],

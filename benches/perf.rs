@@ -9,6 +9,7 @@
 //! available set's library step and its own limit are listed too. Times are medians of
 //! several runs, the sets interleaved.
 
+use rijke::experiment::rigs::general_asymmetry;
 use rijke::experiment::scenario::{run_in_process, Scenario, STEP};
 use rijke::experiment::through_master;
 use rijke_master::{Fmu, InstanceOptions, Value};
@@ -682,19 +683,17 @@ fn main() {
     );
     // A general asymmetry through the plant FMU: all 12 tubes different (heat-release gain
     // +-0.5 %, length +-0.3 %), ExitInitializationMode and doStep against the symmetric FMU.
-    let nominal_tubes = RigParams::hot().tubes;
+    let general = general_asymmetry();
     let mut builds = Vec::new();
     let mut steps = Vec::new();
     for _ in 0..RUNS {
         let mut i = entered(&pf);
-        for (k, t) in nominal_tubes.iter().enumerate() {
-            let x = ((k as f64 + 1.0) * 2.1).sin();
-            let y = ((k as f64 + 1.0) * 1.3).cos();
+        for (k, t) in general.tubes.iter().enumerate() {
             let set = |i: &mut rijke_master::Instance, q: &str, v: f64| {
                 i.set(&format!("{q}[{}]", k + 1), &Value::Real(v)).unwrap()
             };
-            set(&mut i, "tube_heat_gain", t.heat_gain * (1.0 + 0.005 * x));
-            set(&mut i, "tube_Lt", t.lt * (1.0 + 0.003 * y));
+            set(&mut i, "tube_heat_gain", t.heat_gain);
+            set(&mut i, "tube_Lt", t.lt);
         }
         let t = Instant::now();
         i.exit_initialization_mode().unwrap();
@@ -707,11 +706,6 @@ fn main() {
     }
     // The same rig in the library: its formulation's operation count and bytes against the
     // symmetric plant's (what bounds the doStep ratio).
-    let mut general = RigParams::hot();
-    for (k, t) in general.tubes.iter_mut().enumerate() {
-        t.heat_gain *= 1.0 + 0.005 * ((k as f64 + 1.0) * 2.1).sin();
-        t.lt *= 1.0 + 0.003 * ((k as f64 + 1.0) * 1.3).cos();
-    }
     let gp = Plant::new(PlantConfig {
         rig: general,
         ..PlantConfig::default()

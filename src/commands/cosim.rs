@@ -1,10 +1,6 @@
 //! `rijke cosim`: co-simulate FMI 2.0 / 3.0 Co-Simulation FMUs, or the system of an SSP 1.0
 //! package, with a fixed communication step and Jacobi exchange; results as CSV.
 
-// The argument docs are the CLI's help text, written as users type the values
-// ('A.p_mic[3]'), not as rustdoc links.
-#![allow(rustdoc::broken_intra_doc_links)]
-
 use super::args::{positive, stop_after, time};
 use anyhow::{bail, Context, Result};
 use clap::Args;

@@ -1,9 +1,5 @@
 //! `rijke freqresp`: magnitude and phase of one input-output pair (the paper's Fig. 7).
 
-// The argument docs are the CLI's help text, written as users type the values
-// ('A.p_mic[3]'), not as rustdoc links.
-#![allow(rustdoc::broken_intra_doc_links)]
-
 use super::args::{non_negative, number, positive, ModelOpts};
 use crate::plot::{write_png, Panel, Series};
 use anyhow::{bail, Result};

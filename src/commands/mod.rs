@@ -1,6 +1,10 @@
 //! The `rijke` subcommands: each module declares its options (clap) and does the work; the
 //! binary (`src/bin/rijke.rs`) only parses and dispatches.
 
+// The argument docs are the CLI's help text, written as users type the values
+// ('A.p_mic[3]', '<platform>'), not as rustdoc links or markup.
+#![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
+
 pub mod args;
 pub mod cosim;
 pub mod design;

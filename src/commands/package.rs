@@ -3,10 +3,6 @@
 //! FMI 2.0 loop `<dir>/AnnularRijkeLoop.ssp`; with `--cross-check DIR` also the FMI
 //! cross-check folder of the FMI 2.0 FMUs.
 
-// The argument docs are the CLI's help text, written as users type the values
-// ('A.p_mic[3]', '<platform>'), not as rustdoc markup.
-#![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
-
 use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;

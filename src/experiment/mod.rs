@@ -3,6 +3,7 @@
 
 pub mod analysis;
 pub mod report;
+pub mod rigs;
 pub mod scenario;
 pub mod study;
 pub mod through_master;

@@ -37,7 +37,8 @@ const ROUND_OFF: f64 = 1e-13;
 /// rig's symmetry basis (real DFT over tubes and speakers, `x = T z`, orthogonal: the same
 /// transfer function): there the six identical speakers driven by one speaker pattern
 /// excite only that pattern's 7 states (six copies of a defective double pole would stall
-/// a Schur form), and entries below `ROUND_OFF` (1e-13 of the largest) are set to the zeros they stand for.
+/// a Schur form), and entries below `ROUND_OFF` (1e-13 of the largest) are set to the zeros
+/// they stand for.
 pub fn projection(
     p: &RigParams,
     pattern: Azimuthal,

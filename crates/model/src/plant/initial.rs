@@ -5,12 +5,12 @@
 
 use super::config::PlantConfig;
 use super::exact::Propagator;
-use super::fast::FastPropagator;
+use super::fast::{FastPropagator, OutputUnit};
 use crate::lti::eig::eigen;
 use crate::rig::modal::{mic_basis, tube_patterns, CONTROLLED};
 use crate::rig::network::{self, Network};
 use crate::rig::params::N_TUBES;
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -109,6 +109,9 @@ pub fn initial_state(
 pub fn initial_state_fast(cfg: &PlantConfig, fast: &mut FastPropagator) -> Result<(), String> {
     let mut xt = DVector::zeros(fast.order());
     let pats = tube_patterns();
+    // Each unit's modes projected once: an asymmetric rig's three targets share one unit of
+    // 890 states (projecting its 445 modes again per target took a twentieth of its build).
+    let mut seen: Vec<(usize, UnitModes)> = Vec::new();
     for (target, (&a, &phi)) in CONTROLLED.iter().zip(cfg.a0.iter().zip(cfg.phase0.iter())) {
         if a == 0.0 {
             continue;
@@ -117,43 +120,93 @@ pub fn initial_state_fast(cfg: &PlantConfig, fast: &mut FastPropagator) -> Resul
             .iter()
             .position(|p| p == target)
             .ok_or("target is no tube pattern")?;
-        let (states, ac, rows, at) = fast.output_unit(o);
-        let nc = ac.nrows();
-        // The unit's own decomposition where it has one (an asymmetric rig's unit has 890
-        // states: a second decomposition per target would triple the build).
-        let owned;
-        let (vals, vecs) = match fast.output_unit_modes(o) {
-            Some(m) => m,
+        let unit = fast.output_unit(o);
+        let k = match seen.iter().position(|(i, _)| *i == unit.index) {
+            Some(k) => k,
             None => {
-                owned = eigen(&ac)?;
-                (owned.0.as_slice(), &owned.1)
+                seen.push((unit.index, UnitModes::of(&unit)?));
+                seen.len() - 1
             }
         };
-        let mut best: Option<(f64, DVector<Complex64>)> = None;
+        let modes = &seen[k].1;
+        let (vals, vecs) = modes.decomposition();
+        let mut best: Option<(f64, usize)> = None;
         for (j, lam) in vals.iter().enumerate() {
             if lam.im < 2.0 * PI * 50.0 {
                 continue;
             }
-            let w = vecs.column(j);
-            let proj = |r: usize| -> Complex64 { (0..nc).map(|i| w[i] * rows[(r, i)]).sum() };
-            let pt = proj(at);
-            let all: f64 = (0..rows.nrows())
-                .map(|r| proj(r).norm_sqr())
-                .sum::<f64>()
-                .sqrt();
-            if all == 0.0 || pt.norm() < MIN_PATTERN_FRACTION * all {
+            let proj = &modes.proj[j];
+            let all: f64 = proj.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+            if all == 0.0 || proj[unit.at].norm() < MIN_PATTERN_FRACTION * all {
                 continue;
             }
             if best.as_ref().is_none_or(|(re, _)| lam.re > *re) {
-                best = Some((lam.re, w.map(|v| v / pt)));
+                best = Some((lam.re, j));
             }
         }
-        let (_, w) = best.ok_or(format!("no eigenvector dominated by the {target} pattern"))?;
+        let (_, j) = best.ok_or(format!("no eigenvector dominated by the {target} pattern"))?;
+        let pt = modes.proj[j][unit.at];
         let c = Complex64::from_polar(a, phi);
-        for (i, &s) in states.iter().enumerate() {
-            xt[s] += (c * w[i]).re;
+        for (i, &s) in unit.states.iter().enumerate() {
+            xt[s] += (c * (vecs[(i, j)] / pt)).re;
         }
     }
+    drop(seen);
     fast.set_symmetry_state(&xt);
     Ok(())
+}
+
+/// A unit's modes and each one's projections on the unit's microphone-pattern rows
+/// (`proj[j][r] = c_r^T w_j`, summed in state order).
+struct UnitModes<'a> {
+    modes: Modes<'a>,
+    proj: Vec<Vec<Complex64>>,
+}
+
+/// A modal unit's own decomposition, or one computed for a dense unit.
+enum Modes<'a> {
+    Unit(&'a [Complex64], &'a DMatrix<Complex64>),
+    Owned(Vec<Complex64>, DMatrix<Complex64>),
+}
+
+impl<'a> UnitModes<'a> {
+    fn of(unit: &OutputUnit<'a>) -> Result<Self, String> {
+        let modes = match unit.modes {
+            Some((vals, vecs)) => Modes::Unit(vals, vecs),
+            None => {
+                let (vals, vecs) = eigen(&unit.a.into_owned())?;
+                Modes::Owned(vals, vecs)
+            }
+        };
+        let (vals, vecs) = match &modes {
+            Modes::Unit(vals, vecs) => (*vals, *vecs),
+            Modes::Owned(vals, vecs) => (vals.as_slice(), vecs),
+        };
+        // The rows contiguous, all of them summed in one pass down each eigenvector.
+        let rows: Vec<Vec<f64>> = unit
+            .rows
+            .row_iter()
+            .map(|r| r.iter().copied().collect())
+            .collect();
+        let zero = Complex64::new(0.0, 0.0);
+        let proj = (0..vals.len())
+            .map(|j| {
+                let mut acc = vec![zero; rows.len()];
+                for (i, &w) in vecs.column(j).iter().enumerate() {
+                    for (s, row) in acc.iter_mut().zip(&rows) {
+                        *s += w * row[i];
+                    }
+                }
+                acc
+            })
+            .collect();
+        Ok(UnitModes { modes, proj })
+    }
+
+    fn decomposition(&self) -> (&[Complex64], &DMatrix<Complex64>) {
+        match &self.modes {
+            Modes::Unit(vals, vecs) => (vals, vecs),
+            Modes::Owned(vals, vecs) => (vals, vecs),
+        }
+    }
 }

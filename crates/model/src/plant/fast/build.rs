@@ -245,8 +245,9 @@ impl FastPropagator {
             force_dense,
         } = spec;
         let arr = a.view((0, 0), (nr, nr)).into_owned();
-        // Real arithmetic on the packed eigenvectors throughout: the inverse, the residual
-        // and the condition number cost a quarter of their complex counterparts.
+        // Real arithmetic on the packed eigenvectors throughout: the inverse and the
+        // condition number cost a quarter of their complex counterparts. (The residual
+        // A V - V Lambda decides nothing here: [`Unit::residual`] computes it for reports.)
         let (vals, mut u) = decompose(&arr, known)?;
         let cols = packed_columns(&vals);
         for &(j, pair) in &cols {
@@ -263,22 +264,6 @@ impl FastPropagator {
         }
         let w = inverse(&u);
         let cond = w.as_ref().map_or(f64::INFINITY, |w| condition_1(&u, w));
-        // A U - U Lambda_R, the pairs' 2x2 blocks [a b; -b a] applied column-wise (A is
-        // sparse: a few percent of a coupled unit's entries).
-        let mut r = sparse_left(&arr, &u);
-        for &(j, pair) in &cols {
-            let l = vals[j];
-            match pair {
-                None => r.column_mut(j).axpy(-l.re, &u.column(j), 1.0),
-                Some(k) => {
-                    r.column_mut(j).axpy(-l.re, &u.column(j), 1.0);
-                    r.column_mut(j).axpy(l.im, &u.column(k), 1.0);
-                    r.column_mut(k).axpy(-l.im, &u.column(j), 1.0);
-                    r.column_mut(k).axpy(-l.re, &u.column(k), 1.0);
-                }
-            }
-        }
-        let resid = r.norm() / (arr.norm() * u.norm());
         let real_ok = cols
             .iter()
             .all(|&(j, pair)| pair.is_some() || vals[j].im == 0.0);
@@ -398,7 +383,6 @@ impl FastPropagator {
             a,
             c,
             cond,
-            residual: resid,
             kind,
         })
     }

@@ -33,7 +33,7 @@ use super::simd::{Isa, Packed, Token};
 use crate::lti::eig::eigen;
 use crate::lti::sparse::Sparse;
 use crate::rig::params::{N_SPEAKERS, N_TUBES};
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DMatrixView};
 use num_complex::Complex64;
 use serde::Serialize;
 
@@ -82,11 +82,31 @@ pub struct UnitInfo {
     /// Real modes and conjugate pairs (0, 0 for a dense unit).
     pub real_modes: usize,
     pub complex_pairs: usize,
-    /// 2-norm condition number of the (unit-column) eigenvector matrix.
+    /// 1-norm condition number `|V|_1 |V^-1|_1` of the (unit-column, packed real)
+    /// eigenvector matrix, the one a dense fallback is decided on ([`MAX_COND`]).
     pub cond: f64,
-    /// `||A V - V Lambda||_F / (||A||_F ||V||_F)`.
+    /// `||A V - V Lambda||_F / (||A||_F ||V||_F)` over the unit's own states (`NaN` if a
+    /// dense unit's matrix has no decomposition at all).
     pub residual: f64,
     pub dense: bool,
+}
+
+/// The unit that owns a pattern output, as the initial state reads it.
+pub(crate) struct OutputUnit<'a> {
+    /// Its index among the units (the outputs of one unit share its modes).
+    pub(crate) index: usize,
+    /// Its own states (symmetry-basis columns, without the feeder's: an eigenvector of the
+    /// unit's own block is zero there, as the feeder does not depend on the unit) and their
+    /// state matrix.
+    pub(crate) states: &'a [usize],
+    pub(crate) a: DMatrixView<'a, f64>,
+    /// Its microphone-pattern output rows over those states, and the row of the output
+    /// among them.
+    pub(crate) rows: DMatrix<f64>,
+    pub(crate) at: usize,
+    /// If it is modal, the decomposition its propagation uses: eigenvalues (real ones and
+    /// the pair representatives, `Im > 0`) and their right eigenvectors over its states.
+    pub(crate) modes: Option<(&'a [Complex64], &'a DMatrix<Complex64>)>,
 }
 
 /// The fast propagator with its state and the cached pattern outputs of that state.
@@ -180,7 +200,7 @@ impl FastPropagator {
                     real_modes: real,
                     complex_pairs: pairs,
                     cond: u.cond,
-                    residual: u.residual,
+                    residual: u.residual().unwrap_or(f64::NAN),
                     dense,
                 }
             })
@@ -191,32 +211,25 @@ impl FastPropagator {
         self.units.iter().map(|u| u.states.len()).collect()
     }
 
-    /// The unit owning pattern output `o`: its own states (symmetry-basis columns, without
-    /// the feeder's: an eigenvector of the unit's own block is zero there, as the feeder does
-    /// not depend on the unit), their state matrix and microphone-pattern output rows.
-    /// Also the row of `o` among those rows.
-    pub(crate) fn output_unit(&self, o: usize) -> (&[usize], DMatrix<f64>, DMatrix<f64>, usize) {
-        let u = &self.units[self.owner[o].0];
+    /// The unit owning pattern output `o` ([`OutputUnit`]).
+    pub(crate) fn output_unit(&self, o: usize) -> OutputUnit<'_> {
+        let index = self.owner[o].0;
+        let u = &self.units[index];
         let nr = u.states.len();
         let rows: Vec<usize> = (0..u.outputs.len())
             .filter(|&r| u.outputs[r] < POUT_U)
             .collect();
         let at = rows.iter().position(|&r| u.outputs[r] == o).unwrap_or(0);
-        let a = u.a.view((0, 0), (nr, nr)).into_owned();
-        let c = u.c.select_rows(&rows).columns(0, nr).into_owned();
-        (&u.states, a, c, at)
-    }
-
-    /// The modes of the unit that owns pattern output `o`, if it is modal: eigenvalues
-    /// (real ones and the pair representatives, `Im > 0`) and their right eigenvectors over
-    /// the unit's states, the decomposition its propagation uses.
-    pub(crate) fn output_unit_modes(
-        &self,
-        o: usize,
-    ) -> Option<(&[Complex64], &DMatrix<Complex64>)> {
-        match &self.units[self.owner[o].0].kind {
-            Kind::Modal(m) => Some((&m.lam, &m.v)),
-            Kind::Dense(_) => None,
+        OutputUnit {
+            index,
+            states: &u.states,
+            a: u.a.view((0, 0), (nr, nr)),
+            rows: u.c.select_rows(&rows).columns(0, nr).into_owned(),
+            at,
+            modes: match &u.kind {
+                Kind::Modal(m) => Some((&m.lam, &m.v)),
+                Kind::Dense(_) => None,
+            },
         }
     }
 

@@ -26,7 +26,8 @@ fn a_pattern_pairs_units_share_their_eigenvalues_with_their_own_residuals() {
     let mut spectra: Vec<Vec<(u64, u64)>> = Vec::new();
     let mut large = 0;
     for u in &p.units {
-        assert!(u.residual < 1e-13, "residual {:.1e}", u.residual);
+        let residual = u.residual().unwrap();
+        assert!(residual < 1e-13, "residual {residual:.1e}");
         let Kind::Modal(m) = &u.kind else { continue };
         if u.states.len() != 76 {
             continue;

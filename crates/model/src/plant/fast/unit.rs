@@ -3,7 +3,8 @@
 
 use super::dense::Dense;
 use super::modal::Modal;
-use crate::lti::eig::{eigen_packed, sign_similarity};
+use crate::lti::eig::{eigen, eigen_packed, sign_similarity};
+use crate::lti::sparse::sparse_left;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
@@ -39,7 +40,6 @@ pub(super) struct Unit {
     /// Its output rows over its states.
     pub(super) c: DMatrix<f64>,
     pub(super) cond: f64,
-    pub(super) residual: f64,
     pub(super) kind: Kind,
 }
 
@@ -49,6 +49,33 @@ impl Unit {
             Kind::Modal(m) => 2 * m.lam.len(),
             Kind::Dense(d) => d.n(),
         }
+    }
+
+    /// `||A V - V Lambda||_F / (||A||_F ||V||_F)` over its own states: of the decomposition
+    /// its propagation uses (a modal unit), or of one computed here (a dense unit, whose
+    /// eigenvectors were too badly conditioned to propagate with). Only reports ask for it,
+    /// so the build does not spend the product `A V` (for an asymmetric rig's 890-state unit,
+    /// a tenth of the build).
+    pub(super) fn residual(&self) -> Result<f64, String> {
+        let n = match &self.kind {
+            Kind::Modal(m) => m.v.nrows(),
+            Kind::Dense(_) => self.states.len(),
+        };
+        let a = self.a.view((0, 0), (n, n));
+        let owned;
+        let (lam, v) = match &self.kind {
+            Kind::Modal(m) => (m.lam.as_slice(), &m.v),
+            Kind::Dense(_) => {
+                owned = eigen(&a.into_owned())?;
+                (owned.0.as_slice(), &owned.1)
+            }
+        };
+        let mut r = sparse_left(&a, v);
+        for (j, &l) in lam.iter().enumerate() {
+            r.column_mut(j)
+                .axpy(-l, &v.column(j), Complex64::new(1.0, 0.0));
+        }
+        Ok(r.norm() / (a.norm() * v.norm()))
     }
 
     /// A modal unit that nothing drives and nothing reads (an annulus mode no tube pattern
@@ -67,13 +94,12 @@ impl Unit {
         let mut a = DMatrix::zeros(n, n);
         let mut off = 0;
         let mut modals = Vec::new();
-        let (mut cond, mut residual) = (0.0f64, 0.0f64);
+        let mut cond = 0.0f64;
         for u in parts {
             let k = u.states.len();
             a.view_mut((off, off), (k, k)).copy_from(&u.a);
             off += k;
             cond = cond.max(u.cond);
-            residual = residual.max(u.residual);
             if let Kind::Modal(m) = u.kind {
                 modals.push(*m);
             }
@@ -85,7 +111,6 @@ impl Unit {
             a,
             c: DMatrix::zeros(0, n),
             cond,
-            residual,
             kind: Kind::Modal(Box::new(Modal::merge(modals))),
         }
     }

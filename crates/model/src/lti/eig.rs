@@ -17,7 +17,8 @@
 //! **Eigenvectors** of matrices up to [`MULTISHIFT_MIN`] take the same bounded path; larger
 //! ones (the coupled unit of an asymmetric rig, 890 states) faer's multishift QR, 2.3x faster
 //! (0.8 s against 1.8 s), on the balanced matrix; an error there falls back to the bounded
-//! path.
+//! path. From order 590 to 999 it takes fewer shifts and a smaller deflation window than
+//! faer's defaults (32 and 48, against 64 and 96).
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self, ComputeEigenvectors, EvdParams};
@@ -27,6 +28,32 @@ use num_complex::Complex64;
 
 /// Order from which eigenvectors use faer's multishift QR.
 pub const MULTISHIFT_MIN: usize = 300;
+
+/// Orders for which the multishift QR takes [`SHIFTS`] shifts and a deflation window of
+/// [`WINDOW`], where faer (with LAPACK's `iparmq`) takes 64 and 96 from order 590.
+const FEW_SHIFTS: std::ops::Range<usize> = 590..1000;
+/// LAPACK's shift count below order 590, and its window rule for large orders (`3 NS / 2`).
+/// The 890-state unit of a general asymmetric rig: its whole plant builds about 10 % faster
+/// (median 526 -> 467 ms, 8 interleaved runs, Zen 5), its decomposition in 9 % fewer
+/// instructions (callgrind, AVX2: 7.97 G -> 7.26-7.40 G for 16 to 32 shifts).
+const SHIFTS: usize = 32;
+const WINDOW: usize = 48;
+
+extern "C" fn shift_count(dim: usize, active: usize) -> usize {
+    if FEW_SHIFTS.contains(&dim) {
+        SHIFTS
+    } else {
+        (<evd::schur::SchurParams as Auto<f64>>::auto().recommended_shift_count)(dim, active)
+    }
+}
+
+extern "C" fn deflation_window(dim: usize, active: usize) -> usize {
+    if FEW_SHIFTS.contains(&dim) {
+        WINDOW
+    } else {
+        (<evd::schur::SchurParams as Auto<f64>>::auto().recommended_deflation_window)(dim, active)
+    }
+}
 
 /// Most balancing sweeps (LAPACK's loop ends on its own; this is a guard).
 const MAX_BALANCE_SWEEPS: usize = 100;
@@ -164,8 +191,12 @@ fn real_evd(
         return Ok((vec![], vectors.then(|| DMatrix::zeros(0, 0))));
     }
     let mut params: EvdParams = <EvdParams as Auto<f64>>::auto();
-    if qr == Qr::SmallBulge {
-        params.schur.blocking_threshold = usize::MAX;
+    match qr {
+        Qr::SmallBulge => params.schur.blocking_threshold = usize::MAX,
+        Qr::Multishift => {
+            params.schur.recommended_shift_count = shift_count;
+            params.schur.recommended_deflation_window = deflation_window;
+        }
     }
     let spec: Spec<EvdParams, f64> = Spec::new(params);
     let want = if vectors {

@@ -772,4 +772,68 @@ fn main() {
             us_ref / us_asym
         ),
     );
+
+    // A study's unit of work as users run it: one `rijke sample` process (10 s open loop,
+    // then 3 s with the controllers), the general asymmetry as its per-tube deviations,
+    // against the same sample on the symmetric rig (the difference: the asymmetric build and
+    // its slower step); medians of 5, interleaved.
+    let hot = RigParams::hot();
+    let devs = |f: &dyn Fn(usize) -> f64| {
+        (0..12)
+            .map(|k| format!("{:e}", f(k)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let sample_spec = |asymmetric: bool| {
+        let (g, l) = if asymmetric {
+            let gen = general_asymmetry();
+            (
+                devs(&|k| gen.tubes[k].heat_gain / hot.tubes[k].heat_gain - 1.0),
+                devs(&|k| gen.tubes[k].lt / hot.tubes[k].lt - 1.0),
+            )
+        } else {
+            (devs(&|_| 0.0), devs(&|_| 0.0))
+        };
+        format!(
+            r#"{{"deviations": {{"heat_gain": [{g}], "Lt": [{l}]}}, "open_loop_s": 10,
+               "closed_loop_s": 3, "plant_fmu": {:?}, "controller_fmu": {:?}}}"#,
+            plant_fmu.display().to_string(),
+            ctrl_fmu.display().to_string()
+        )
+    };
+    let sample = |asymmetric: bool| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_rijke"))
+            .args(["sample", "-"])
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let t = Instant::now();
+        c.stdin
+            .take()
+            .unwrap()
+            .write_all(sample_spec(asymmetric).as_bytes())
+            .unwrap();
+        let o = c.wait_with_output().unwrap();
+        let el = t.elapsed();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        el
+    };
+    let (mut s_asym, mut s_sym) = (Vec::new(), Vec::new());
+    for _ in 0..RUNS {
+        s_asym.push(sample(true));
+        s_sym.push(sample(false));
+    }
+    let (w_asym, w_sym) = (median_us(s_asym, 1) / 1e6, median_us(s_sym, 1) / 1e6);
+    row(
+        "study sample: rijke sample, 10 + 3 s, 12 tubes differ",
+        format!("{w_asym:.2} s wall"),
+        format!("{:.1}x rt; {:.1}x symmetric", 13.0 / w_asym, w_asym / w_sym),
+    );
+    row(
+        "  the same sample on the symmetric rig",
+        format!("{w_sym:.2} s wall"),
+        format!("{:.1}x rt", 13.0 / w_sym),
+    );
 }

@@ -9,7 +9,7 @@
 //! available set's library step and its own limit are listed too. Times are medians of
 //! several runs, the sets interleaved.
 
-use rijke::experiment::rigs::general_asymmetry;
+use rijke::experiment::rigs::{general_asymmetry, general_deviations};
 use rijke::experiment::scenario::{run_in_process, Scenario, STEP};
 use rijke::experiment::through_master;
 use rijke_master::{Fmu, InstanceOptions, Value};
@@ -777,29 +777,18 @@ fn main() {
     // then 3 s with the controllers), the general asymmetry as its per-tube deviations,
     // against the same sample on the symmetric rig (the difference: the asymmetric build and
     // its slower step); medians of 5, interleaved.
-    let hot = RigParams::hot();
-    let devs = |f: &dyn Fn(usize) -> f64| {
-        (0..12)
-            .map(|k| format!("{:e}", f(k)))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
+    let (heat_gain, lt) = general_deviations();
     let sample_spec = |asymmetric: bool| {
-        let (g, l) = if asymmetric {
-            let gen = general_asymmetry();
-            (
-                devs(&|k| gen.tubes[k].heat_gain / hot.tubes[k].heat_gain - 1.0),
-                devs(&|k| gen.tubes[k].lt / hot.tubes[k].lt - 1.0),
-            )
-        } else {
-            (devs(&|_| 0.0), devs(&|_| 0.0))
-        };
-        format!(
-            r#"{{"deviations": {{"heat_gain": [{g}], "Lt": [{l}]}}, "open_loop_s": 10,
-               "closed_loop_s": 3, "plant_fmu": {:?}, "controller_fmu": {:?}}}"#,
-            plant_fmu.display().to_string(),
-            ctrl_fmu.display().to_string()
-        )
+        let mut spec = serde_json::json!({
+            "open_loop_s": 10,
+            "closed_loop_s": 3,
+            "plant_fmu": plant_fmu,
+            "controller_fmu": ctrl_fmu,
+        });
+        if asymmetric {
+            spec["deviations"] = serde_json::json!({"heat_gain": heat_gain, "Lt": lt});
+        }
+        spec.to_string()
     };
     let sample = |asymmetric: bool| {
         let mut c = Command::new(env!("CARGO_BIN_EXE_rijke"))

@@ -151,7 +151,6 @@ pub fn initial_state_fast(cfg: &PlantConfig, fast: &mut FastPropagator) -> Resul
             xt[s] += (c * (vecs[(i, j)] / pt)).re;
         }
     }
-    drop(seen);
     fast.set_symmetry_state(&xt);
     Ok(())
 }
